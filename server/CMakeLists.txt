@@ -1,0 +1,1 @@
+# server/: the hilbench CLI (filled in by the integration work)
