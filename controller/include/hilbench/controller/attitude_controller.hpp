@@ -41,17 +41,17 @@ struct AttitudeControllerState {
 };
 
 struct AttitudeReference {
-  Eigen::Vector3d angle_rad = Eigen::Vector3d::Zero();     ///< paper order
-  Eigen::Vector3d rate_rad_s = Eigen::Vector3d::Zero();    ///< d/dt of angle_rad
+  Eigen::Vector3d angle_rad = Eigen::Vector3d::Zero();   ///< paper order
+  Eigen::Vector3d rate_rad_s = Eigen::Vector3d::Zero();  ///< d/dt of angle_rad
 };
 
 struct AttitudeMeasurement {
-  Eigen::Vector3d angle_rad = Eigen::Vector3d::Zero();     ///< Euler [theta phi psi]
-  Eigen::Vector3d rate_rad_s = Eigen::Vector3d::Zero();    ///< Euler angle rates, same order
+  Eigen::Vector3d angle_rad = Eigen::Vector3d::Zero();   ///< Euler [theta phi psi]
+  Eigen::Vector3d rate_rad_s = Eigen::Vector3d::Zero();  ///< Euler angle rates, same order
 };
 
 struct AttitudeCommand {
-  Eigen::Vector3d u = Eigen::Vector3d::Zero();     ///< u_NO + u_RC, normalized (see CONVENTIONS)
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();  ///< u_NO + u_RC, normalized (see CONVENTIONS)
   Eigen::Vector3d u_no = Eigen::Vector3d::Zero();
   Eigen::Vector3d u_rc = Eigen::Vector3d::Zero();
   Eigen::Vector3d e1 = Eigen::Vector3d::Zero();

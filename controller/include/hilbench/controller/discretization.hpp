@@ -13,6 +13,7 @@ enum class Discretization {
 };
 
 std::string_view to_string(Discretization d);
-std::optional<Discretization> discretization_from_string(std::string_view name);  // euler|zoh|tustin
+std::optional<Discretization> discretization_from_string(
+    std::string_view name);  // euler|zoh|tustin
 
 }  // namespace hilbench::controller

@@ -24,7 +24,7 @@ struct AxisLqrDesign {
   double pi = 1.0;
   Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
   Eigen::RowVector3d K = Eigen::RowVector3d::Zero();
-  std::array<std::complex<double>, 3> closed_loop_poles{};  ///< eig(A - B K), sorted by real part
+  std::array<std::complex<double>, 3> closed_loop_poles{};  ///< eig(A - B K), slowest first
   double riccati_relative_residual = 0.0;
 };
 

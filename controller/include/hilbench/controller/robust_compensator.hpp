@@ -15,8 +15,9 @@
 // which the applied input u[k-1] was held (so u is exactly zero-order held) and e1 went from
 // e1[k-1] to e1[k]:
 //   euler:  z[k] = z[k-1] + T (Az z[k-1] + Bz [e1[k-1]; u[k-1]])
-//   zoh:    z[k] = Phi z[k-1] + Gamma [e1[k-1]; u[k-1]],  Phi = exp(Az T), Gamma = int_0^T exp(Az s) ds Bz
-//   tustin: z[k] = (I - Az T/2)^-1 [(I + Az T/2) z[k-1] + T Bz [(e1[k-1] + e1[k])/2; u[k-1]]]
+//   zoh:    z[k] = Phi z[k-1] + Gamma [e1[k-1]; u[k-1]],  Phi = exp(Az T), Gamma = int_0^T exp(Az
+//   s) ds Bz tustin: z[k] = (I - Az T/2)^-1 [(I + Az T/2) z[k-1] + T Bz [(e1[k-1] + e1[k])/2;
+//   u[k-1]]]
 // then u_RC[k] = -f_l f_s (e1[k] - z2[k]) / aN. The very first sample only initializes (z2 = e1,
 // z1 = -f_s e1... see prime()) so that u_RC starts at zero.
 //

@@ -9,6 +9,11 @@
 // controller's own step function (the same code that flies, applied to unit state vectors, so
 // the analysis cannot drift from the implementation) gives the closed-loop transition matrix
 // M(delta); the loop is stable iff the spectral radius of M is < 1.
+//
+// State of M, x[k] = [angle, rate, (actuator output if tau > 0), e3, previous_e1,
+// (z1, z2, previous_u_applied in mode kLqrRobust), (pending command if one-sample delay)],
+// i.e. the plant at sample k and the controller state left by sample k-1 (reference 0, the
+// measured rate is the true rate). M uses the steady (primed) controller update.
 #include <Eigen/Core>
 #include <complex>
 #include <string>
@@ -37,8 +42,8 @@ struct StabilityPoint {
 
 struct DelayCaseStability {
   bool one_sample_delay = false;
-  std::vector<StabilityPoint> points;     ///< at the configured rate
-  bool stable_over_range = false;         ///< at the configured rate
+  std::vector<StabilityPoint> points;  ///< at the configured rate
+  bool stable_over_range = false;      ///< at the configured rate
   double worst_spectral_radius = 0.0;
   double worst_delta = 0.0;
   /// Lowest rate on the search grid stable over the whole delta range; < 0 if none.

@@ -5,14 +5,18 @@
 //   p' = v
 //   v' = g e_z + R(q) F_body / m,           F_body = [0, 0, -sum T_k] - D (R^T (v - wind))
 //   q' = 1/2 q (x) [0, omega]               (renormalized after each step)
-//   J omega' = tau - omega x (J omega + h_rotors) - J_r sum_k s_k w_k' e_z
+//   J omega' = tau - omega x (J omega + h_rotors) - h_rotors'
+//            = tau - omega x (J omega + h_rotors) + J_r sum_k s_k w_k' e_z
+//     (spinning up an even, CCW rotor pushes the body clockwise seen from above: +z, like its drag)
 //     tau = diag(1 + delta_body) sum_k [r_k x (0,0,-T_k) + s_k Q_k e_z] + J_true body(w_dist)
 //     h_rotors = J_r sum_k (-s_k) w_k e_z  (gyroscopic term; even rotors spin CCW seen from above)
 //   w_k' = (w_ss,k - w_k) / tau_motor,     w_ss,k = w_max cmd_k / 8191
 //   T_k = health_k k_f w_k^2,  Q_k = health_k k_m w_k^2
-// Ground contact at z = 0 (NED, so altitude = -z): while the vehicle rests on the ground and the
-// net vertical force does not lift it, position is clamped to the ground, velocities and body
-// rates are zeroed and attitude is kept; this is an inelastic, frictional ground (see step()).
+// Ground contact at z = 0 (NED, so altitude = -z), checked after each step: if z >= 0 and the
+// vehicle is moving down or its upward thrust sum_k T_k cos(tilt) does not exceed its weight, it
+// rests: z = 0, velocities and body rates zeroed, attitude levelled keeping yaw, on_ground set.
+// Otherwise (lifting off) only z is put back to 0. An inelastic, frictional ground (see step()).
+// ESC commands are clamped to 0..8191 and rotor_health to 0..1.
 //
 // Immutable after construction; step() does not allocate, lock or throw.
 #include <Eigen/Core>
@@ -35,7 +39,8 @@ struct PlantState {
 
 struct ActuatorInput {
   std::array<int, kRotorCount> esc_command{};  ///< 0 .. 8191, clamped by the plant
-  std::array<double, kRotorCount> rotor_health{1, 1, 1, 1, 1, 1};  ///< thrust/torque multiplier 0..1
+  std::array<double, kRotorCount> rotor_health{1, 1, 1,
+                                               1, 1, 1};  ///< thrust/torque multiplier 0..1
 };
 
 struct ExternalInput {
@@ -46,6 +51,7 @@ struct ExternalInput {
 class HexarotorPlant {
  public:
   /// vehicle holds the nominal parameters, perturbation what differs in this run.
+  /// Throws std::invalid_argument naming the parameter (non-positive mass, |delta| >= 1, ...).
   HexarotorPlant(const VehicleParams& vehicle, const Perturbation& perturbation);
 
   /// One RK4 step of dt_s with inputs held over the step.

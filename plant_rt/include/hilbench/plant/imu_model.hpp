@@ -10,7 +10,7 @@
 // every physics step between samples (delta_angle = sum omega dt, delta_velocity = sum f dt), and
 // the sample reports the increment over its interval with the same scale error and bias applied
 // (bias times interval) plus the noise integrated over the interval.
-// Magnetometer: y = R^T m_ned + hard_iron + n, std from its own density.
+// Magnetometer: y = R^T m_ned + hard_iron + n, n white with std noise_std_gauss per sample.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -21,10 +21,10 @@ namespace hilbench::plant {
 struct InertialAxisParams {
   double noise_density_per_sqrt_hz = 0.0;  ///< unit/sqrt(Hz)
   Eigen::Vector3d initial_bias = Eigen::Vector3d::Zero();
-  double bias_random_walk_per_sqrt_s = 0.0;  ///< unit/sqrt(s)
+  double bias_random_walk_per_sqrt_s = 0.0;               ///< unit/sqrt(s)
   Eigen::Vector3d scale_error = Eigen::Vector3d::Zero();  ///< fraction, e.g. 0.002
-  double full_scale = 1e9;  ///< saturation, +/- unit
-  double lsb = 0.0;         ///< quantization step, 0 = none
+  double full_scale = 1e9;                                ///< saturation, +/- unit
+  double lsb = 0.0;                                       ///< quantization step, 0 = none
 };
 
 struct ImuParams {

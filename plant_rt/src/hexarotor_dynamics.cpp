@@ -1,0 +1,140 @@
+// Evaluation of the hexarotor vector field (equations in hexarotor_plant.hpp).
+#include "hexarotor_dynamics.hpp"
+
+#include <algorithm>
+
+#include "axes_internal.hpp"
+
+namespace hilbench::plant::detail {
+namespace {
+
+constexpr int kP = kPositionIndex;
+constexpr int kV = kVelocityIndex;
+constexpr int kQ = kQuaternionIndex;
+constexpr int kOmega = kOmegaIndex;
+constexpr int kRotor = kRotorIndex;
+
+Eigen::Quaterniond quaternion_of(const StateVector& x) {
+  return Eigen::Quaterniond(x(kQ), x(kQ + 1), x(kQ + 2), x(kQ + 3));
+}
+
+/// Thrust T_k = health_k k_f w_k^2 of rotor k.
+double rotor_thrust_n(const DynamicsModel& model, const StateVector& x, const HeldInputs& inputs,
+                      int k) {
+  const double w = x(kRotor + k);
+  return inputs.health[k] * model.true_params.rotor.thrust_coefficient_n_per_rad2_s2 * w * w;
+}
+
+}  // namespace
+
+DynamicsModel make_dynamics_model(const VehicleParams& true_params,
+                                  const Eigen::Vector3d& effectiveness_delta_paper) {
+  DynamicsModel model;
+  model.true_params = true_params;
+  model.effectiveness_body = Eigen::Vector3d::Ones() + body_from_paper(effectiveness_delta_paper);
+  for (int k = 0; k < kRotorCount; ++k) {
+    model.rotor_position_m[k] = rotor_position_m(true_params, k);
+    model.yaw_sign[k] = rotor_yaw_sign(k);
+  }
+  return model;
+}
+
+HeldInputs make_held_inputs(const DynamicsModel& model, const ActuatorInput& actuators,
+                            const ExternalInput& external) {
+  HeldInputs inputs;
+  for (int k = 0; k < kRotorCount; ++k) {
+    const int command = std::clamp(actuators.esc_command[k], 0, kEscCommandMax);
+    inputs.steady_speed_rad_s[k] =
+        model.true_params.rotor.max_speed_rad_s * command / static_cast<double>(kEscCommandMax);
+    inputs.health[k] = std::clamp(actuators.rotor_health[k], 0.0, 1.0);
+  }
+  // J_true w (body order): with the nominal inertia this adds exactly w to omega'.
+  inputs.disturbance_torque_body_nm = model.true_params.inertia_diag_kg_m2.cwiseProduct(
+      body_from_paper(external.disturbance_rad_s2));
+  inputs.wind_ned_m_s = external.wind_ned_m_s;
+  return inputs;
+}
+
+StateVector pack(const PlantState& state) {
+  StateVector x;
+  x.segment<3>(kP) = state.position_ned_m;
+  x.segment<3>(kV) = state.velocity_ned_m_s;
+  x(kQ) = state.q_world_from_body.w();
+  x.segment<3>(kQ + 1) = state.q_world_from_body.vec();
+  x.segment<3>(kOmega) = state.omega_body_rad_s;
+  for (int k = 0; k < kRotorCount; ++k) x(kRotor + k) = state.rotor_speed_rad_s[k];
+  return x;
+}
+
+void unpack(const StateVector& x, PlantState& state) {
+  state.position_ned_m = x.segment<3>(kP);
+  state.velocity_ned_m_s = x.segment<3>(kV);
+  state.q_world_from_body = quaternion_of(x).normalized();
+  state.omega_body_rad_s = x.segment<3>(kOmega);
+  for (int k = 0; k < kRotorCount; ++k) state.rotor_speed_rad_s[k] = x(kRotor + k);
+}
+
+double total_thrust_n(const DynamicsModel& model, const StateVector& x, const HeldInputs& inputs) {
+  double thrust_n = 0.0;
+  for (int k = 0; k < kRotorCount; ++k) thrust_n += rotor_thrust_n(model, x, inputs, k);
+  return thrust_n;
+}
+
+Eigen::Vector3d body_force_n(const DynamicsModel& model, const StateVector& x,
+                             const HeldInputs& inputs) {
+  // Intermediate RK4 stages carry a slightly non-unit quaternion; rotate with its unit version.
+  const Eigen::Matrix3d r_world_from_body = quaternion_of(x).normalized().toRotationMatrix();
+  const Eigen::Vector3d air_velocity_body =
+      r_world_from_body.transpose() * (x.segment<3>(kV) - inputs.wind_ned_m_s);
+  Eigen::Vector3d force = -model.true_params.linear_drag_n_per_m_s.cwiseProduct(air_velocity_body);
+  force.z() -= total_thrust_n(model, x, inputs);
+  return force;
+}
+
+StateVector derivative(const DynamicsModel& model, const StateVector& x, const HeldInputs& inputs) {
+  const VehicleParams& vp = model.true_params;
+  const Eigen::Quaterniond q = quaternion_of(x);
+  const Eigen::Matrix3d r_world_from_body = q.normalized().toRotationMatrix();
+  const Eigen::Vector3d omega = x.segment<3>(kOmega);
+
+  // Rotor torques (FRD): r_k x (0, 0, -T_k) = (-y_k T_k, x_k T_k, 0), drag reaction s_k Q_k e_z.
+  // The rotor lag w_k' and the rotor momentum h = J_r sum_k (-s_k) w_k e_z (an even rotor spins
+  // CCW seen from above, i.e. about -z_body) enter the body equation below.
+  const double km_over_kf =
+      vp.rotor.drag_coefficient_nm_per_rad2_s2 / vp.rotor.thrust_coefficient_n_per_rad2_s2;
+  Eigen::Vector3d rotor_torque = Eigen::Vector3d::Zero();
+  double rotor_momentum_z = 0.0;
+  double reaction_torque_z = 0.0;
+  StateVector xdot;
+  for (int k = 0; k < kRotorCount; ++k) {
+    const double thrust = rotor_thrust_n(model, x, inputs, k);
+    const Eigen::Vector3d& r = model.rotor_position_m[k];
+    const double s = model.yaw_sign[k];
+    rotor_torque += Eigen::Vector3d(-r.y() * thrust, r.x() * thrust, s * km_over_kf * thrust);
+    const double w = x(kRotor + k);
+    const double w_dot = (inputs.steady_speed_rad_s[k] - w) / vp.rotor.motor_time_constant_s;
+    xdot(kRotor + k) = w_dot;
+    rotor_momentum_z -= s * vp.rotor.inertia_kg_m2 * w;
+    // Spinning a rotor up changes h; the motor's reaction on the body is -h' = J_r s_k w_k' e_z.
+    reaction_torque_z += s * vp.rotor.inertia_kg_m2 * w_dot;
+  }
+
+  const Eigen::Vector3d& inertia = vp.inertia_diag_kg_m2;
+  const Eigen::Vector3d angular_momentum =
+      inertia.cwiseProduct(omega) + Eigen::Vector3d(0.0, 0.0, rotor_momentum_z);
+  const Eigen::Vector3d torque =
+      model.effectiveness_body.cwiseProduct(rotor_torque) + inputs.disturbance_torque_body_nm +
+      Eigen::Vector3d(0.0, 0.0, reaction_torque_z) - omega.cross(angular_momentum);
+
+  xdot.segment<3>(kP) = x.segment<3>(kV);
+  xdot.segment<3>(kV) = Eigen::Vector3d(0.0, 0.0, vp.gravity_m_s2) +
+                        r_world_from_body * body_force_n(model, x, inputs) / vp.mass_kg;
+  // q' = 1/2 q (x) [0, omega]  (Hamilton product, scalar first).
+  const Eigen::Vector3d qv = q.vec();
+  xdot(kQ) = -0.5 * qv.dot(omega);
+  xdot.segment<3>(kQ + 1) = 0.5 * (q.w() * omega + qv.cross(omega));
+  xdot.segment<3>(kOmega) = torque.cwiseQuotient(inertia);
+  return xdot;
+}
+
+}  // namespace hilbench::plant::detail

@@ -1,0 +1,77 @@
+// hilbench: the bench's command-line entry point. Subcommands compose the libraries; every user
+// error ends in one line naming the file, line or key and a non-zero exit status.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "hilbench/server/config_tree.hpp"
+
+int main(int argc, char** argv) {
+  using namespace hilbench::server;
+  CLI::App app{"hilbench: hardware-in-the-loop bench for multirotor flight controllers"};
+  app.require_subcommand(1);
+  CommonOptions common;
+  SimOptions sim;
+  AnalyzeOptions analyze;
+  ConfigOptions config;
+
+  auto add_common = [&common](CLI::App* cmd) {
+    cmd->add_option("--config-dir", common.config_dir,
+                    "directory holding vehicle.yaml, controller.yaml, bench.yaml")
+        ->capture_default_str();
+    cmd->add_option("--set", common.assignments,
+                    "override a configuration key, e.g. --set controller.rate_hz=500 (repeatable)");
+  };
+
+  CLI::App* sim_cmd = app.add_subcommand(
+      "sim", "run a campaign (or the configuration alone) in lockstep, as fast as the CPU allows");
+  add_common(sim_cmd);
+  sim_cmd->add_option("--campaign", sim.campaign_file, "campaign file, e.g. config/campaigns/paper.yaml");
+  sim_cmd->add_option("--out", sim.out_dir, "output directory")->capture_default_str();
+  sim_cmd->add_option("--run", sim.only_runs, "run only the named campaign runs (repeatable)");
+  sim_cmd->add_flag("--no-plots", sim.no_plots, "do not call the plotting script");
+
+  CLI::App* analyze_cmd = app.add_subcommand(
+      "analyze", "sampled-data stability of the attitude loop over the perturbation range");
+  add_common(analyze_cmd);
+  analyze_cmd->add_flag("--json", analyze.json, "print JSON instead of text");
+  analyze_cmd->add_option("--delta-steps", analyze.delta_steps, "grid points over delta in [-0.8, 0.8]")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 10001));
+  analyze_cmd->add_flag("--no-actuator-lag", analyze.no_actuator_lag,
+                        "leave the motor lag out of the plant model (the paper's ideal plant)");
+
+  CLI::App* config_cmd = app.add_subcommand("config", "validate and show the configuration");
+  add_common(config_cmd);
+  config_cmd->add_flag("--keys", config.list_keys, "list every key with its type, range and meaning");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "hilbench: error: %s (see hilbench --help)\n", e.what());
+    return 2;
+  }
+
+  try {
+    if (sim_cmd->parsed()) return run_sim_command(common, sim);
+    if (analyze_cmd->parsed()) return run_analyze_command(common, analyze);
+    if (config_cmd->parsed()) return run_config_command(common, config);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "hilbench: error: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "hilbench: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hilbench: error: %s\n", e.what());
+    return 1;
+  }
+  return 2;
+}

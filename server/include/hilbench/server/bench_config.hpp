@@ -1,0 +1,78 @@
+#pragma once
+// Everything one lockstep run needs, typed and validated. Defaults (in code and in config/*.yaml,
+// which a test keeps in agreement) are the paper's values: the simulation set of section 5 for
+// the controller, the disturbances w_i, and a vehicle whose linearization at hover has the
+// paper's nominal effectiveness aN.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hilbench/controller/altitude_hold.hpp"
+#include "hilbench/controller/attitude_controller.hpp"
+#include "hilbench/controller/mahony_estimator.hpp"
+#include "hilbench/plant/disturbances.hpp"
+#include "hilbench/plant/hexarotor_plant.hpp"
+#include "hilbench/plant/imu_model.hpp"
+#include "hilbench/server/config_tree.hpp"
+
+namespace hilbench::server {
+
+/// What the attitude controller is fed. kTrueState exists only to reproduce the paper's
+/// simulations (which assume perfect state knowledge); every bench mode uses kEstimator.
+enum class FeedbackMode { kEstimator, kTrueState };
+enum class StartMode { kHover, kGround };
+
+/// r(t) = offset + step (t >= step_time) + amplitude sin(frequency t + phase), per axis [deg].
+struct AxisReference {
+  double offset_deg = 0.0;
+  double amplitude_deg = 0.0;
+  double frequency_rad_s = 0.0;
+  double phase_rad = 0.0;
+  double step_deg = 0.0;
+  double step_time_s = 0.0;
+};
+
+struct BenchConfig {
+  plant::VehicleParams vehicle{};
+  Eigen::Vector3d torque_per_unit_nm{0.071112, 0.0402292, 0.0152292};  ///< paper order
+
+  controller::AttitudeControllerConfig attitude{};
+  FeedbackMode feedback = FeedbackMode::kTrueState;
+  controller::MahonyParams estimator{};
+  controller::AltitudeHoldParams altitude_hold{};  ///< mass/thrust limits filled from vehicle
+
+  double physics_rate_hz = 1000.0;
+  double duration_s = 20.0;
+  double settle_time_s = 5.0;
+  std::uint64_t seed = 1;
+  StartMode start = StartMode::kHover;
+  double start_altitude_m = 10.0;
+  Eigen::Vector3d initial_euler_deg = Eigen::Vector3d::Zero();  ///< paper order
+  double log_rate_hz = 200.0;
+  int actuation_delay_samples = 0;
+
+  plant::ImuParams imu{};
+  plant::MagParams mag{};
+  plant::DisturbanceParams disturbance{};
+  plant::Perturbation perturbation{};
+  std::array<AxisReference, 3> reference{};
+  double altitude_reference_m = 10.0;
+};
+
+/// Converts and validates a merged tree. Every key must be known (typos are errors), every
+/// value of the right type and range; cross-field rules (rates dividing the physics rate,
+/// settle time inside the run, motor lag resolvable by RK4) are checked too. Missing keys keep
+/// the defaults above. Throws ConfigError naming source, key and problem.
+BenchConfig build_bench_config(const ConfigTree& tree);
+
+/// One line per schema key: "key  (type, range)  description" for `hilbench config --keys`.
+std::vector<std::string> describe_config_keys();
+/// Every schema key, in order.
+std::vector<std::string> config_keys();
+/// The effective value of a key in a built config, as YAML text (for `hilbench config --show`).
+std::string config_value_text(const BenchConfig& config, const std::string& key);
+
+/// Loads the standard files of a config directory (vehicle.yaml, controller.yaml, bench.yaml).
+ConfigTree load_config_dir(const std::string& config_dir);
+
+}  // namespace hilbench::server

@@ -1,0 +1,140 @@
+#include "hilbench/server/bench_config.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "config_schema.hpp"
+#include "hilbench/controller/axes.hpp"
+
+namespace hilbench::server {
+namespace {
+
+// The source to blame for a cross-field rule: where the key was set, or "default".
+std::string where(const ConfigTree& tree, const std::string& key) {
+  const ConfigEntry* entry = tree.find(key);
+  return entry != nullptr ? entry->source.describe() : std::string("(default)");
+}
+
+[[noreturn]] void cross_fail(const ConfigTree& tree, const std::string& key, const std::string& what) {
+  throw ConfigError(where(tree, key) + ": " + key + ": " + what);
+}
+
+bool divides(double rate_hz, double physics_rate_hz) {
+  const double ratio = physics_rate_hz / rate_hz;
+  return ratio >= 1.0 - 1e-12 && std::abs(ratio - std::round(ratio)) < 1e-9;
+}
+
+std::string closest_key(const std::string& key) {
+  // Suggest a known key sharing the longest dotted prefix, the usual typo being in the last part.
+  std::string best;
+  std::size_t best_prefix = 0;
+  for (const auto& field : schema::fields()) {
+    std::size_t n = 0;
+    while (n < key.size() && n < field.key.size() && key[n] == field.key[n]) ++n;
+    if (n > best_prefix) {
+      best_prefix = n;
+      best = field.key;
+    }
+  }
+  return best_prefix > 0 ? best : std::string();
+}
+
+void check_cross_field_rules(const ConfigTree& tree, const BenchConfig& c) {
+  if (c.settle_time_s >= c.duration_s) {
+    cross_fail(tree, "bench.settle_time_s", "must be shorter than bench.duration_s (" +
+                                                std::to_string(c.duration_s) + " s)");
+  }
+  if (!divides(c.attitude.rate_hz, c.physics_rate_hz)) {
+    cross_fail(tree, "controller.rate_hz",
+               "must divide bench.physics_rate_hz (" + std::to_string(c.physics_rate_hz) +
+                   " Hz) so that lockstep ticks line up");
+  }
+  if (!divides(c.imu.rate_hz, c.physics_rate_hz)) {
+    cross_fail(tree, "sensors.imu.rate_hz", "must divide bench.physics_rate_hz");
+  }
+  if (!divides(c.mag.rate_hz, c.physics_rate_hz)) {
+    cross_fail(tree, "sensors.mag.rate_hz", "must divide bench.physics_rate_hz");
+  }
+  if (c.log_rate_hz > c.physics_rate_hz) {
+    cross_fail(tree, "bench.log_rate_hz", "must not exceed bench.physics_rate_hz");
+  }
+  // RK4 on w' = -w / tau is stable for dt / tau < 2.78; keep a margin so the lag is resolved.
+  if (c.vehicle.rotor.motor_time_constant_s * c.physics_rate_hz < 2.0) {
+    cross_fail(tree, "vehicle.rotor.motor_time_constant_s",
+               "must be at least 2 physics steps (" + std::to_string(2.0 / c.physics_rate_hz) +
+                   " s at bench.physics_rate_hz) for the RK4 integration to resolve it");
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (c.attitude.mode == controller::ControlMode::kLqrRobust &&
+        !(c.attitude.f_l_rad_s[i] > c.attitude.f_s_rad_s[i])) {
+      const std::string axis(controller::kAxisNames[i]);
+      cross_fail(tree, "controller.compensator." + axis + ".f_l_rad_s",
+                 "must exceed f_s_rad_s (the paper's filter needs f_l >> f_s)");
+    }
+  }
+}
+
+}  // namespace
+
+BenchConfig build_bench_config(const ConfigTree& tree) {
+  std::set<std::string> known;
+  for (const auto& field : schema::fields()) known.insert(field.key);
+  for (const auto& [key, entry] : tree.entries()) {
+    if (known.count(key) == 0) {
+      const std::string suggestion = closest_key(key);
+      schema::fail(entry, key,
+                   "unknown key" + (suggestion.empty() ? std::string() : " (did you mean " + suggestion + "?)"));
+    }
+  }
+  BenchConfig config;
+  for (const auto& field : schema::fields()) {
+    if (const ConfigEntry* entry = tree.find(field.key)) field.apply(config, *entry);
+  }
+  check_cross_field_rules(tree, config);
+  // The thrust channel believes the nominal vehicle.
+  config.altitude_hold.mass_kg = config.vehicle.mass_kg;
+  config.altitude_hold.gravity_m_s2 = config.vehicle.gravity_m_s2;
+  config.altitude_hold.max_thrust_n = 6.0 * config.vehicle.rotor.thrust_coefficient_n_per_rad2_s2 *
+                                      config.vehicle.rotor.max_speed_rad_s *
+                                      config.vehicle.rotor.max_speed_rad_s;
+  config.estimator.gravity_m_s2 = config.vehicle.gravity_m_s2;
+  return config;
+}
+
+std::vector<std::string> describe_config_keys() {
+  std::vector<std::string> lines;
+  for (const auto& field : schema::fields()) {
+    lines.push_back(field.key + "  (" + field.type_text + ")" +
+                    (field.description.empty() ? "" : "  " + field.description));
+  }
+  return lines;
+}
+
+std::vector<std::string> config_keys() {
+  std::vector<std::string> keys;
+  for (const auto& field : schema::fields()) keys.push_back(field.key);
+  return keys;
+}
+
+std::string config_value_text(const BenchConfig& config, const std::string& key) {
+  for (const auto& field : schema::fields()) {
+    if (field.key == key) return field.show(config);
+  }
+  throw ConfigError(key + ": unknown key");
+}
+
+ConfigTree load_config_dir(const std::string& config_dir) {
+  ConfigTree tree;
+  for (const char* name : {"vehicle.yaml", "controller.yaml", "bench.yaml"}) {
+    const std::filesystem::path path = std::filesystem::path(config_dir) / name;
+    if (!std::filesystem::exists(path)) {
+      throw ConfigError(path.string() + ": missing (the config directory must hold vehicle.yaml, "
+                                        "controller.yaml and bench.yaml)");
+    }
+    tree.merge_file(path.string());
+  }
+  return tree;
+}
+
+}  // namespace hilbench::server

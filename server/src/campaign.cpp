@@ -1,0 +1,112 @@
+#include "hilbench/server/campaign.hpp"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace hilbench::server {
+namespace {
+
+std::string at(const std::string& file, const YAML::Node& node) {
+  return file + ":" + std::to_string(node.Mark().line + 1);
+}
+
+bool is_safe_name(const std::string& name) {
+  if (name.empty() || name.size() > 64) return false;
+  for (char ch : name) {
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+std::string scalar(const std::string& file, const YAML::Node& parent, const char* key) {
+  const YAML::Node node = parent[key];
+  if (!node) return {};
+  if (!node.IsScalar()) throw ConfigError(at(file, node) + ": " + key + ": expected text");
+  return node.Scalar();
+}
+
+void reject_unknown(const std::string& file, const YAML::Node& map,
+                    const std::set<std::string>& allowed, const std::string& where) {
+  for (const auto& item : map) {
+    const std::string key = item.first.Scalar();
+    if (allowed.count(key) == 0) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw ConfigError(at(file, item.first) + ": " + where + key + ": unknown field (expected " +
+                        list + ")");
+    }
+  }
+}
+
+}  // namespace
+
+Campaign load_campaign(const std::string& path, const ConfigTree& base,
+                       const std::vector<std::string>& cli_assignments) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open the campaign file for reading");
+  std::stringstream text;
+  text << in.rdbuf();
+  YAML::Node root;
+  try {
+    root = YAML::Load(text.str());
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  if (!root.IsMap()) throw ConfigError(path + ":1: a campaign file is a map with 'campaign' and 'runs'");
+  reject_unknown(path, root, {"campaign", "description", "defaults", "runs"}, "");
+
+  Campaign c;
+  c.file = path;
+  c.name = scalar(path, root, "campaign");
+  if (!is_safe_name(c.name)) {
+    throw ConfigError(path + ":1: campaign: the name must be 1-64 characters of a-z 0-9 _ -");
+  }
+  c.description = scalar(path, root, "description");
+  c.defaults = root["defaults"] ? root["defaults"] : YAML::Node(YAML::NodeType::Map);
+  if (!c.defaults.IsMap()) throw ConfigError(at(path, c.defaults) + ": defaults: expected a map of key: value");
+
+  const YAML::Node runs = root["runs"];
+  if (!runs || !runs.IsSequence() || runs.size() == 0) {
+    throw ConfigError(path + ": runs: expected a non-empty list of runs");
+  }
+  std::set<std::string> names;
+  for (const YAML::Node& node : runs) {
+    if (!node.IsMap()) throw ConfigError(at(path, node) + ": runs: each run is a map with a name");
+    reject_unknown(path, node, {"name", "description", "figure", "set"}, "run field ");
+    CampaignRun run;
+    run.name = scalar(path, node, "name");
+    if (!is_safe_name(run.name)) {
+      throw ConfigError(at(path, node) + ": name: '" + run.name +
+                        "' must be 1-64 characters of a-z 0-9 _ - (it names the output folder)");
+    }
+    if (!names.insert(run.name).second) {
+      throw ConfigError(at(path, node) + ": name: run '" + run.name + "' appears twice");
+    }
+    run.description = scalar(path, node, "description");
+    run.figure = scalar(path, node, "figure");
+    run.set = node["set"] ? node["set"] : YAML::Node(YAML::NodeType::Map);
+    if (!run.set.IsMap()) throw ConfigError(at(path, run.set) + ": set: expected a map of key: value");
+    c.runs.push_back(run);
+  }
+  for (const CampaignRun& run : c.runs) {
+    try {
+      (void)build_bench_config(run_tree(base, c, run, cli_assignments));
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string(e.what()) + " (in run '" + run.name + "')");
+    }
+  }
+  return c;
+}
+
+ConfigTree run_tree(const ConfigTree& base, const Campaign& campaign, const CampaignRun& run,
+                    const std::vector<std::string>& cli_assignments) {
+  ConfigTree tree = base;
+  tree.merge_node(campaign.defaults, campaign.file);
+  tree.merge_node(run.set, campaign.file);
+  for (const std::string& assignment : cli_assignments) tree.apply_assignment(assignment);
+  return tree;
+}
+
+}  // namespace hilbench::server

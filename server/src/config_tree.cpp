@@ -1,0 +1,85 @@
+#include "hilbench/server/config_tree.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace hilbench::server {
+
+std::string ConfigSource::describe() const {
+  return line > 0 ? file + ":" + std::to_string(line) : file;
+}
+
+void ConfigTree::merge_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open the file for reading");
+  std::stringstream text;
+  text << in.rdbuf();
+  YAML::Node root;
+  try {
+    root = YAML::Load(text.str());
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
+                      e.msg);
+  }
+  if (root.IsNull()) return;  // an empty file changes nothing
+  if (!root.IsMap()) throw ConfigError(path + ":1: the top level must be a map of sections");
+  merge_leaves(root, "", path);
+}
+
+void ConfigTree::merge_node(const YAML::Node& map, const std::string& file) {
+  if (!map.IsMap()) {
+    throw ConfigError(file + ":" + std::to_string(map.Mark().line + 1) +
+                      ": expected a map of key: value");
+  }
+  merge_leaves(map, "", file);
+}
+
+void ConfigTree::merge_leaves(const YAML::Node& node, const std::string& prefix,
+                              const std::string& file) {
+  for (const auto& item : node) {
+    const int line = item.first.Mark().line + 1;
+    if (!item.first.IsScalar()) {
+      throw ConfigError(file + ":" + std::to_string(line) + ": keys must be plain names");
+    }
+    const std::string key = prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar();
+    if (item.second.IsMap()) {
+      merge_leaves(item.second, key, file);
+    } else if (item.second.IsNull()) {
+      throw ConfigError(file + ":" + std::to_string(line) + ": " + key + ": has no value");
+    } else {
+      put(key, ConfigEntry{item.second, ConfigSource{file, line}});
+    }
+  }
+}
+
+void ConfigTree::apply_assignment(const std::string& assignment, const std::string& origin) {
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw ConfigError(origin + " " + assignment + ": expected key=value, e.g. controller.rate_hz=500");
+  }
+  const std::string key = assignment.substr(0, equals);
+  const std::string text = assignment.substr(equals + 1);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin + " " + key + ": cannot parse value '" + text + "': " + e.msg);
+  }
+  if (value.IsNull()) throw ConfigError(origin + " " + key + ": has no value");
+  if (value.IsMap()) throw ConfigError(origin + " " + key + ": set one leaf key at a time");
+  put(key, ConfigEntry{value, ConfigSource{origin + " " + assignment, 0}});
+}
+
+void ConfigTree::put(const std::string& key, ConfigEntry entry) {
+  // Never assign over a stored entry: YAML::Node::operator= rewrites the node it refers to,
+  // which other trees copied from this one share.
+  entries_.erase(key);
+  entries_.emplace(key, std::move(entry));
+}
+
+const ConfigEntry* ConfigTree::find(const std::string& key) const {
+  const auto it = entries_.find(key);
+  return it == entries_.end() ? nullptr : &it->second;
+}
+
+}  // namespace hilbench::server
