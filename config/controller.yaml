@@ -22,7 +22,7 @@ controller:
     proportional_gain: 1.0
     integral_gain: 0.05
     accel_weight: 1.0
-    mag_weight: 0.5
+    mag_weight: 0.1
     accel_gate_fraction: 0.15
   altitude_hold:               # thrust channel, so that hover is meaningful
     proportional_gain_1_s2: 4.0

@@ -15,16 +15,19 @@ using RotorVector = Eigen::Matrix<double, kMixerRotorCount, 1>;
 double spread(const RotorVector& t) { return t.maxCoeff() - t.minCoeff(); }
 
 // Largest s in [0, 1] with spread(base + s * part) <= limit, given spread(base) <= limit.
-// spread is convex in s, so the feasible set is an interval containing 0: bisection.
+// spread(s) = max over rotor pairs (i, j) of (b_i - b_j) + s (p_i - p_j), so the bound is the
+// tightest of the pairwise limits s <= (limit - (b_i - b_j)) / (p_i - p_j) for p_i > p_j:
+// exact, 30 pairs, no iteration.
 double largest_fitting_scale(const RotorVector& base, const RotorVector& part, double limit) {
-  if (spread(base + part) <= limit) return 1.0;
-  double lo = 0.0;
-  double hi = 1.0;
-  for (int i = 0; i < 40; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (spread(base + mid * part) <= limit ? lo : hi) = mid;
+  double scale = 1.0;
+  for (int i = 0; i < kMixerRotorCount; ++i) {
+    for (int j = 0; j < kMixerRotorCount; ++j) {
+      const double slope = part[i] - part[j];
+      if (slope <= 0.0) continue;
+      scale = std::min(scale, (limit - (base[i] - base[j])) / slope);
+    }
   }
-  return lo;
+  return std::max(scale, 0.0);
 }
 
 }  // namespace

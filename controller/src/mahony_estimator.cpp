@@ -25,9 +25,22 @@ Eigen::Vector3d horizontal_unit(const Eigen::Vector3d& v_ned) {
 }
 
 // q <- q (x) exp(rotation_body_rad / 2): the exact rotation for a rate held over the step.
+// For the small angles of one sample (< 1e-3 rad) the series of cos(a/2) and sin(a/2)/a are exact
+// to double precision and avoid the trigonometric calls.
 void rotate_by(Eigen::Quaterniond& q, const Eigen::Vector3d& rotation_body_rad) {
-  const double angle = rotation_body_rad.norm();
-  if (angle > 1e-15) q = q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, rotation_body_rad / angle));
+  const double a2 = rotation_body_rad.squaredNorm();
+  double w = 0.0;
+  double s = 0.0;  // sin(a/2) / a
+  if (a2 < 1e-6) {
+    w = 1.0 - a2 / 8.0 + a2 * a2 / 384.0;
+    s = 0.5 - a2 / 48.0 + a2 * a2 / 3840.0;
+  } else {
+    const double a = std::sqrt(a2);
+    w = std::cos(0.5 * a);
+    s = std::sin(0.5 * a) / a;
+  }
+  const Eigen::Vector3d v = s * rotation_body_rad;
+  q = q * Eigen::Quaterniond(w, v.x(), v.y(), v.z());
   q.normalize();
 }
 
@@ -41,6 +54,8 @@ MahonyEstimator::MahonyEstimator(const MahonyParams& params, const Eigen::Vector
   require_non_negative(params.mag_weight, "mag_weight");
   require_non_negative(params.accel_gate_fraction, "accel_gate_fraction");
   require_non_negative(params.max_bias_rad_s, "max_bias_rad_s");
+  require_non_negative(params.startup_gain_multiplier, "startup_gain_multiplier");
+  require_non_negative(params.startup_time_s, "startup_time_s");
   if (!(params.gravity_m_s2 > 0.0)) throw std::invalid_argument("estimator gravity must be > 0");
   if (params.mag_weight > 0.0 && field_ned_horizontal_unit_.isZero()) {
     throw std::invalid_argument(
@@ -66,6 +81,7 @@ void MahonyEstimator::initialize(EstimatorState& state, const Eigen::Vector3d& a
   state.q_world_from_body = quaternion_from_euler_paper({pitch_rad, roll_rad, yaw_rad});
   state.gyro_bias_rad_s.setZero();
   state.corrected_rate_rad_s.setZero();
+  state.time_since_initialization_s = 0.0;
   state.initialized = true;
 }
 
@@ -101,7 +117,11 @@ void MahonyEstimator::update(EstimatorState& state, const Eigen::Vector3d& gyro_
   state.gyro_bias_rad_s -= params_.integral_gain * correction * dt_s;
   state.gyro_bias_rad_s =
       state.gyro_bias_rad_s.cwiseMax(-params_.max_bias_rad_s).cwiseMin(params_.max_bias_rad_s);
-  rotate_by(state.q_world_from_body, params_.proportional_gain * correction * dt_s);
+  const bool starting = state.time_since_initialization_s < params_.startup_time_s;
+  const double gain =
+      params_.proportional_gain * (starting ? params_.startup_gain_multiplier : 1.0);
+  rotate_by(state.q_world_from_body, gain * correction * dt_s);
+  state.time_since_initialization_s += dt_s;
 }
 
 }  // namespace hilbench::controller

@@ -25,6 +25,17 @@ double rotor_thrust_n(const DynamicsModel& model, const StateVector& x, const He
   return inputs.health[k] * model.true_params.rotor.thrust_coefficient_n_per_rad2_s2 * w * w;
 }
 
+// Rotor thrust + linear drag on the air-relative velocity, body axes, for a given attitude.
+Eigen::Vector3d body_force_at(const DynamicsModel& model, const Eigen::Matrix3d& r_world_from_body,
+                              const StateVector& x, const HeldInputs& inputs,
+                              double total_thrust_n) {
+  const Eigen::Vector3d air_velocity_body =
+      r_world_from_body.transpose() * (x.segment<3>(kV) - inputs.wind_ned_m_s);
+  Eigen::Vector3d force = -model.true_params.linear_drag_n_per_m_s.cwiseProduct(air_velocity_body);
+  force.z() -= total_thrust_n;
+  return force;
+}
+
 }  // namespace
 
 DynamicsModel make_dynamics_model(const VehicleParams& true_params,
@@ -84,11 +95,7 @@ Eigen::Vector3d body_force_n(const DynamicsModel& model, const StateVector& x,
                              const HeldInputs& inputs) {
   // Intermediate RK4 stages carry a slightly non-unit quaternion; rotate with its unit version.
   const Eigen::Matrix3d r_world_from_body = quaternion_of(x).normalized().toRotationMatrix();
-  const Eigen::Vector3d air_velocity_body =
-      r_world_from_body.transpose() * (x.segment<3>(kV) - inputs.wind_ned_m_s);
-  Eigen::Vector3d force = -model.true_params.linear_drag_n_per_m_s.cwiseProduct(air_velocity_body);
-  force.z() -= total_thrust_n(model, x, inputs);
-  return force;
+  return body_force_at(model, r_world_from_body, x, inputs, total_thrust_n(model, x, inputs));
 }
 
 StateVector derivative(const DynamicsModel& model, const StateVector& x, const HeldInputs& inputs) {
@@ -105,9 +112,11 @@ StateVector derivative(const DynamicsModel& model, const StateVector& x, const H
   Eigen::Vector3d rotor_torque = Eigen::Vector3d::Zero();
   double rotor_momentum_z = 0.0;
   double reaction_torque_z = 0.0;
+  double total_thrust = 0.0;
   StateVector xdot;
   for (int k = 0; k < kRotorCount; ++k) {
     const double thrust = rotor_thrust_n(model, x, inputs, k);
+    total_thrust += thrust;
     const Eigen::Vector3d& r = model.rotor_position_m[k];
     const double s = model.yaw_sign[k];
     rotor_torque += Eigen::Vector3d(-r.y() * thrust, r.x() * thrust, s * km_over_kf * thrust);
@@ -128,7 +137,9 @@ StateVector derivative(const DynamicsModel& model, const StateVector& x, const H
 
   xdot.segment<3>(kP) = x.segment<3>(kV);
   xdot.segment<3>(kV) = Eigen::Vector3d(0.0, 0.0, vp.gravity_m_s2) +
-                        r_world_from_body * body_force_n(model, x, inputs) / vp.mass_kg;
+                        r_world_from_body *
+                            body_force_at(model, r_world_from_body, x, inputs, total_thrust) /
+                            vp.mass_kg;
   // q' = 1/2 q (x) [0, omega]  (Hamilton product, scalar first).
   const Eigen::Vector3d qv = q.vec();
   xdot(kQ) = -0.5 * qv.dot(omega);

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <array>
 
+#include "hilbench/plant/detail/dynamics_model.hpp"
 #include "hilbench/plant/hexarotor_plant.hpp"
 #include "hilbench/plant/vehicle_params.hpp"
 
@@ -27,14 +28,6 @@ struct HeldInputs {
   std::array<double, kRotorCount> health{};              ///< clamped to 0..1
   Eigen::Vector3d disturbance_torque_body_nm = Eigen::Vector3d::Zero();  ///< J_true body(w)
   Eigen::Vector3d wind_ned_m_s = Eigen::Vector3d::Zero();
-};
-
-/// Constant geometry and true parameters used by f (precomputed at plant construction).
-struct DynamicsModel {
-  VehicleParams true_params;
-  Eigen::Vector3d effectiveness_body = Eigen::Vector3d::Ones();  ///< 1 + delta, body order
-  std::array<Eigen::Vector3d, kRotorCount> rotor_position_m{};
-  std::array<double, kRotorCount> yaw_sign{};
 };
 
 DynamicsModel make_dynamics_model(const VehicleParams& true_params,

@@ -64,13 +64,13 @@ HexarotorPlant::HexarotorPlant(const VehicleParams& vehicle, const Perturbation&
       perturbation_(perturbation),
       true_(apply_perturbation(vehicle, perturbation)) {
   validate(vehicle, perturbation);
+  model_ = detail::make_dynamics_model(true_, perturbation_.effectiveness_delta);
 }
 
 void HexarotorPlant::step(PlantState& state, const ActuatorInput& actuators,
                           const ExternalInput& external, double dt_s) const {
   if (!(dt_s > 0.0)) return;
-  const detail::DynamicsModel model =
-      detail::make_dynamics_model(true_, perturbation_.effectiveness_delta);
+  const detail::DynamicsModel& model = model_;
   const detail::HeldInputs inputs = detail::make_held_inputs(model, actuators, external);
 
   // Classic RK4 with the inputs held over the step.
@@ -115,8 +115,7 @@ void HexarotorPlant::step(PlantState& state, const ActuatorInput& actuators,
 Eigen::Vector3d HexarotorPlant::specific_force_body_m_s2(const PlantState& state,
                                                          const ActuatorInput& actuators,
                                                          const ExternalInput& external) const {
-  const detail::DynamicsModel model =
-      detail::make_dynamics_model(true_, perturbation_.effectiveness_delta);
+  const detail::DynamicsModel& model = model_;
   const detail::HeldInputs inputs = detail::make_held_inputs(model, actuators, external);
   const detail::StateVector x = detail::pack(state);
   const Eigen::Vector3d free_specific_force =
@@ -136,8 +135,7 @@ Eigen::Vector3d HexarotorPlant::specific_force_body_m_s2(const PlantState& state
 Eigen::Vector3d HexarotorPlant::angular_acceleration_body_rad_s2(
     const PlantState& state, const ActuatorInput& actuators, const ExternalInput& external) const {
   // Free-flight dynamics (ground contact is applied in step(), not here).
-  const detail::DynamicsModel model =
-      detail::make_dynamics_model(true_, perturbation_.effectiveness_delta);
+  const detail::DynamicsModel& model = model_;
   const detail::HeldInputs inputs = detail::make_held_inputs(model, actuators, external);
   return detail::derivative(model, detail::pack(state), inputs).segment<3>(detail::kOmegaIndex);
 }

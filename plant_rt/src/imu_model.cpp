@@ -1,12 +1,12 @@
 // MEMS IMU: y = Q_lsb(sat((1 + s) x + b + n)) per axis, plus integrated increments
 // (equations in imu_model.hpp). Per sample at rate f_s (dt = 1 / f_s):
 //   rate noise std       N_d sqrt(f_s)            (white noise of density N_d seen through f_s)
-//   increment noise std  N_d sqrt(T_interval)     (integral of that white noise over the interval)
+//   increment noise std  N_d sqrt(T_interval)     (the same draw integrated over the interval)
 //   bias walk step std   sigma_rw sqrt(dt)        (applied after the sample, so the first sample
 //                                                  carries exactly the initial bias)
 // Increments are neither saturated nor quantized (DroneCAN carries them as floats).
-// The normals are always drawn in the same order (gyro, accel, delta angle, delta velocity,
-// gyro walk, accel walk; x y z each), whatever the parameters, so a seed fixes the sequence.
+// The normals are always drawn in the same order (gyro/delta angle, accel/delta velocity, gyro
+// walk, accel walk; x y z each), whatever the parameters, so a seed fixes the sequence.
 #include "hilbench/plant/imu_model.hpp"
 
 #include <algorithm>
@@ -86,18 +86,23 @@ ImuSample ImuModel::sample(ImuState& state, double time_s, const Eigen::Vector3d
   ImuSample out;
   out.time_s = time_s;
   out.integration_interval_s = interval_s;
+  // One white-noise draw per axis and sample serves both outputs: the rate sample sees it
+  // through the sample rate, the increment integrates it over the interval (the same noise, as
+  // in a real part, and std N_d sqrt(T) when T = 1 / f_s).
+  const Eigen::Vector3d gyro_noise = standard_normal3(state.random);
+  const Eigen::Vector3d accel_noise = standard_normal3(state.random);
   out.gyro_rad_s = saturate_quantize(
       gyro, scaled(gyro, omega_body_rad_s) + state.gyro_bias +
-                gyro.noise_density_per_sqrt_hz * sqrt_rate * standard_normal3(state.random));
+                gyro.noise_density_per_sqrt_hz * sqrt_rate * gyro_noise);
   out.accel_m_s2 = saturate_quantize(
       accel, scaled(accel, specific_force_body_m_s2) + state.accel_bias +
-                 accel.noise_density_per_sqrt_hz * sqrt_rate * standard_normal3(state.random));
-  out.delta_angle_rad =
-      scaled(gyro, state.accumulated_angle_rad) + state.gyro_bias * interval_s +
-      gyro.noise_density_per_sqrt_hz * sqrt_interval * standard_normal3(state.random);
-  out.delta_velocity_m_s =
-      scaled(accel, state.accumulated_velocity_m_s) + state.accel_bias * interval_s +
-      accel.noise_density_per_sqrt_hz * sqrt_interval * standard_normal3(state.random);
+                 accel.noise_density_per_sqrt_hz * sqrt_rate * accel_noise);
+  out.delta_angle_rad = scaled(gyro, state.accumulated_angle_rad) +
+                        state.gyro_bias * interval_s +
+                        gyro.noise_density_per_sqrt_hz * sqrt_interval * gyro_noise;
+  out.delta_velocity_m_s = scaled(accel, state.accumulated_velocity_m_s) +
+                           state.accel_bias * interval_s +
+                           accel.noise_density_per_sqrt_hz * sqrt_interval * accel_noise;
 
   const double sqrt_dt = 1.0 / sqrt_rate;
   state.gyro_bias += gyro.bias_random_walk_per_sqrt_s * sqrt_dt * standard_normal3(state.random);

@@ -52,14 +52,20 @@ double standard_normal(RandomState& state) {
     state.has_spare_normal = false;
     return state.spare_normal;
   }
-  // Box-Muller: u1 in (0, 1] keeps the logarithm finite.
-  const double u1 = 1.0 - uniform01(state);
-  const double u2 = uniform01(state);
-  const double radius = std::sqrt(-2.0 * std::log(u1));
-  const double angle = 2.0 * std::numbers::pi * u2;
-  state.spare_normal = radius * std::sin(angle);
+  // Marsaglia's polar method: a uniform point in the unit disc (accepted with probability
+  // pi/4) gives two independent normals with one log and one sqrt and no trigonometry.
+  double x = 0.0;
+  double y = 0.0;
+  double r2 = 0.0;
+  do {
+    x = 2.0 * uniform01(state) - 1.0;
+    y = 2.0 * uniform01(state) - 1.0;
+    r2 = x * x + y * y;
+  } while (r2 >= 1.0 || r2 == 0.0);
+  const double scale = std::sqrt(-2.0 * std::log(r2) / r2);
+  state.spare_normal = y * scale;
   state.has_spare_normal = true;
-  return radius * std::cos(angle);
+  return x * scale;
 }
 
 }  // namespace hilbench::plant

@@ -49,10 +49,13 @@ class InProcessFlightController final : public plant::FlightControllerPort {
     if (tick % controller_divider_ != 0) return;
 
     const controller::AttitudeReference reference = attitude_reference(config_.reference, time_s);
+    const bool true_feedback = config_.feedback == FeedbackMode::kTrueState;
     controller::AttitudeMeasurement true_attitude;
     true_attitude.angle_rad = plant::euler_paper_rad(truth.q_world_from_body);
-    true_attitude.rate_rad_s =
-        plant::euler_rates_paper_rad_s(truth.q_world_from_body, truth.omega_body_rad_s);
+    if (true_feedback) {  // the rates are only needed when the controller is fed the truth
+      true_attitude.rate_rad_s =
+          plant::euler_rates_paper_rad_s(truth.q_world_from_body, truth.omega_body_rad_s);
+    }
 
     controller::ThrustDemand thrust;
     thrust.altitude_ref_m = config_.altitude_reference_m;
@@ -69,7 +72,6 @@ class InProcessFlightController final : public plant::FlightControllerPort {
     thrust.altitude_m = -truth.position_ned_m.z();
     thrust.climb_rate_m_s = -truth.velocity_ned_m_s.z();
 
-    const bool true_feedback = config_.feedback == FeedbackMode::kTrueState;
     const controller::FlightControlOutput out =
         stack_.control(state_, reference, thrust, true_feedback ? &true_attitude : nullptr);
     actuators.esc_command = out.applied.esc_command;

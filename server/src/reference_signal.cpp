@@ -10,10 +10,13 @@ controller::AttitudeReference attitude_reference(const std::array<AxisReference,
   controller::AttitudeReference out;
   for (int i = 0; i < 3; ++i) {
     const AxisReference& r = reference[i];
-    const double phase = r.frequency_rad_s * time_s + r.phase_rad;
     const double step = time_s >= r.step_time_s ? r.step_deg : 0.0;
-    out.angle_rad[i] = kRadPerDeg * (r.offset_deg + step + r.amplitude_deg * std::sin(phase));
-    out.rate_rad_s[i] = kRadPerDeg * r.amplitude_deg * r.frequency_rad_s * std::cos(phase);
+    out.angle_rad[i] = kRadPerDeg * (r.offset_deg + step);
+    if (r.amplitude_deg != 0.0) {
+      const double phase = r.frequency_rad_s * time_s + r.phase_rad;
+      out.angle_rad[i] += kRadPerDeg * r.amplitude_deg * std::sin(phase);
+      out.rate_rad_s[i] = kRadPerDeg * r.amplitude_deg * r.frequency_rad_s * std::cos(phase);
+    }
   }
   return out;
 }

@@ -10,7 +10,8 @@
 //
 // Saturation (every t_k in [0, t_max]) keeps attitude authority, in this order of sacrifice:
 //   1. collective: shift all rotors together (trim T) to fit the attitude pattern in the range;
-//   2. yaw: if the pattern's spread max - min exceeds t_max, scale the yaw part down (bisection);
+//   2. yaw: if the pattern's spread max - min exceeds t_max, scale the yaw part down (exactly:
+//      the largest scale that fits, from the pairwise rotor limits);
 //   3. roll/pitch: if even the roll/pitch part alone spreads beyond t_max, scale it down.
 // Speeds are then w = sqrt(t / k_f), commands round(8191 w / w_max). The wrench of the quantized
 // commands is reported back as u_applied / thrust_applied_n, which is what the robust compensator

@@ -30,6 +30,11 @@ struct MahonyParams {
   double accel_gate_fraction = 0.15;
   double gravity_m_s2 = 9.80665;
   double max_bias_rad_s = 0.1;       ///< the bias estimate is clamped to +/- this
+  /// For the first startup_time_s after initialization k_p and k_mag are multiplied by
+  /// startup_gain_multiplier, so that the one-sample initial attitude (noisy) converges within
+  /// a fraction of a second, as autopilots do at boot.
+  double startup_gain_multiplier = 10.0;
+  double startup_time_s = 1.0;
 };
 
 struct EstimatorState {
@@ -37,6 +42,7 @@ struct EstimatorState {
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d corrected_rate_rad_s = Eigen::Vector3d::Zero();  ///< gyro - bias, body axes
   Eigen::Vector3d magnetic_reference_body = Eigen::Vector3d::Zero();
+  double time_since_initialization_s = 0.0;
   bool initialized = false;
 };
 

@@ -23,6 +23,7 @@
 #include <Eigen/Geometry>
 #include <array>
 
+#include "hilbench/plant/detail/dynamics_model.hpp"
 #include "hilbench/plant/vehicle_params.hpp"
 
 namespace hilbench::plant {
@@ -80,6 +81,7 @@ class HexarotorPlant {
   VehicleParams nominal_;
   Perturbation perturbation_;
   VehicleParams true_;  // nominal with the perturbation's scales applied
+  detail::DynamicsModel model_;
 };
 
 /// ZYX Euler angles in the paper's order [theta phi psi] = [pitch, roll, yaw] [rad].
