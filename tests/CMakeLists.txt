@@ -22,3 +22,32 @@ if(TARGET server_tests)
   add_dependencies(server_tests hilbench)
   target_compile_definitions(server_tests PRIVATE HILBENCH_EXECUTABLE="$<TARGET_FILE:hilbench>")
 endif()
+
+hilbench_test_suite(integration_tests integration hilbench_server)
+
+# The paper campaign and its claims. paper.campaign runs the lockstep campaign once (a CTest
+# fixture); each claim is its own CTest test. Claims the analysis shows to be unreachable pass
+# only if the check ran and printed "CLAIM NOT MET" (see tests/paper/paper_claims_test.cpp).
+add_executable(paper_tests paper/paper_claims_test.cpp paper/claim_analysis_test.cpp)
+target_link_libraries(paper_tests PRIVATE hilbench_server GTest::gtest GTest::gtest_main)
+target_compile_definitions(paper_tests PRIVATE HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               HILBENCH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_test(NAME paper.campaign
+         COMMAND hilbench sim --campaign ${PROJECT_SOURCE_DIR}/config/campaigns/paper.yaml
+                 --out ${PROJECT_BINARY_DIR}/paper_campaign --no-plots)
+set_tests_properties(paper.campaign PROPERTIES FIXTURES_SETUP paper_campaign LABELS paper)
+foreach(claim pitch_plus roll_plus yaw_plus pitch_minus roll_minus yaw_minus)
+  add_test(NAME paper.claim.d_vs_b.${claim}
+           COMMAND paper_tests --gtest_filter=Paper/CompensatorVersusLqr.MaxErrorAtLeastFiveTimesSmaller/${claim})
+  set_tests_properties(paper.claim.d_vs_b.${claim} PROPERTIES FIXTURES_REQUIRED paper_campaign LABELS paper)
+endforeach()
+add_test(NAME paper.claim.hover_estimated COMMAND paper_tests --gtest_filter=HoverExperiment.EstimatedErrorBelowATenthOfADegree)
+add_test(NAME paper.claim.hover_true COMMAND paper_tests --gtest_filter=HoverExperiment.TrueErrorBelowATenthOfADegree)
+add_test(NAME paper.hover_true_guard COMMAND paper_tests --gtest_filter=HoverExperiment.TrueErrorStaysBelowHalfADegree)
+set_tests_properties(paper.claim.hover_estimated paper.claim.hover_true paper.hover_true_guard
+                     PROPERTIES FIXTURES_REQUIRED paper_campaign LABELS paper)
+add_test(NAME paper.claim_analysis COMMAND paper_tests --gtest_filter=ClaimAnalysis.*)
+set_tests_properties(paper.claim_analysis PROPERTIES LABELS paper)
+# Unreachable as analysed (docs/paper-reproduction.md): expected to report "CLAIM NOT MET".
+set_tests_properties(paper.claim.d_vs_b.roll_minus paper.claim.d_vs_b.yaw_minus paper.claim.hover_true
+                     PROPERTIES PASS_REGULAR_EXPRESSION "CLAIM NOT MET")

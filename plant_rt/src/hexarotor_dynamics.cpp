@@ -59,11 +59,15 @@ HeldInputs make_held_inputs(const DynamicsModel& model, const ActuatorInput& act
         model.true_params.rotor.max_speed_rad_s * command / static_cast<double>(kEscCommandMax);
     inputs.health[k] = std::clamp(actuators.rotor_health[k], 0.0, 1.0);
   }
-  // J_true w (body order): with the nominal inertia this adds exactly w to omega'.
-  inputs.disturbance_torque_body_nm = model.true_params.inertia_diag_kg_m2.cwiseProduct(
-      body_from_paper(external.disturbance_rad_s2));
+  inputs.disturbance_torque_body_nm = disturbance_torque_body_nm(model, external.disturbance_rad_s2);
   inputs.wind_ned_m_s = external.wind_ned_m_s;
   return inputs;
+}
+
+Eigen::Vector3d disturbance_torque_body_nm(const DynamicsModel& model,
+                                           const Eigen::Vector3d& disturbance_paper_rad_s2) {
+  // J_true w (body order): with the nominal inertia this adds exactly w to omega'.
+  return model.true_params.inertia_diag_kg_m2.cwiseProduct(body_from_paper(disturbance_paper_rad_s2));
 }
 
 StateVector pack(const PlantState& state) {

@@ -35,6 +35,10 @@ DynamicsModel make_dynamics_model(const VehicleParams& true_params,
 HeldInputs make_held_inputs(const DynamicsModel& model, const ActuatorInput& actuators,
                             const ExternalInput& external);
 
+/// J_true body(w): the body torque of a paper-order angular-acceleration disturbance.
+Eigen::Vector3d disturbance_torque_body_nm(const DynamicsModel& model,
+                                           const Eigen::Vector3d& disturbance_paper_rad_s2);
+
 StateVector pack(const PlantState& state);
 /// Writes x into state (quaternion normalized); time and on_ground are left untouched.
 void unpack(const StateVector& x, PlantState& state);

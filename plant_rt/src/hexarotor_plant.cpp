@@ -72,13 +72,21 @@ void HexarotorPlant::step(PlantState& state, const ActuatorInput& actuators,
   if (!(dt_s > 0.0)) return;
   const detail::DynamicsModel& model = model_;
   const detail::HeldInputs inputs = detail::make_held_inputs(model, actuators, external);
+  detail::HeldInputs mid_inputs = inputs;
+  detail::HeldInputs end_inputs = inputs;
+  if (external.disturbance_varies_over_step) {
+    mid_inputs.disturbance_torque_body_nm =
+        detail::disturbance_torque_body_nm(model, external.disturbance_mid_step_rad_s2);
+    end_inputs.disturbance_torque_body_nm =
+        detail::disturbance_torque_body_nm(model, external.disturbance_end_step_rad_s2);
+  }
 
-  // Classic RK4 with the inputs held over the step.
+  // Classic RK4; actuator inputs held over the step, the disturbance at the stage times.
   const detail::StateVector x = detail::pack(state);
   const detail::StateVector k1 = detail::derivative(model, x, inputs);
-  const detail::StateVector k2 = detail::derivative(model, x + 0.5 * dt_s * k1, inputs);
-  const detail::StateVector k3 = detail::derivative(model, x + 0.5 * dt_s * k2, inputs);
-  const detail::StateVector k4 = detail::derivative(model, x + dt_s * k3, inputs);
+  const detail::StateVector k2 = detail::derivative(model, x + 0.5 * dt_s * k1, mid_inputs);
+  const detail::StateVector k3 = detail::derivative(model, x + 0.5 * dt_s * k2, mid_inputs);
+  const detail::StateVector k4 = detail::derivative(model, x + dt_s * k3, end_inputs);
   detail::StateVector x_next = x + (dt_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   // A first-order lag towards w_ss >= 0 never goes negative; guard against RK4 overshoot when
   // dt is large compared with tau_motor.

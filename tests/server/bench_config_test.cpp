@@ -31,9 +31,9 @@ class BenchConfigTest : public ::testing::Test {
   void SetUp() override {
     static std::atomic<int> counter{0};
     std::random_device rd;
-    dir_ = fs::temp_directory_path() /
-           ("hilbench_bench_config_test_" + std::to_string(::getpid()) + "_" +
-            std::to_string(counter++) + "_" + std::to_string(rd()));
+    dir_ =
+        fs::temp_directory_path() / ("hilbench_bench_config_test_" + std::to_string(::getpid()) +
+                                     "_" + std::to_string(counter++) + "_" + std::to_string(rd()));
     fs::create_directories(dir_);
   }
   void TearDown() override {
@@ -140,9 +140,9 @@ TEST(ShippedConfigTest, EmptyTreeGivesTheCodeDefaults) {
 }
 
 TEST(ShippedConfigTest, LoadConfigDirNamesAMissingFile) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("hilbench_missing_config_" + std::to_string(::getpid()) + "_" +
-                        std::to_string(std::random_device{}()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("hilbench_missing_config_" + std::to_string(::getpid()) + "_" +
+                                   std::to_string(std::random_device{}()));
   fs::create_directories(dir);
   fs::copy_file(kConfigDir + "/vehicle.yaml", dir / "vehicle.yaml");
   fs::copy_file(kConfigDir + "/controller.yaml", dir / "controller.yaml");
@@ -200,8 +200,8 @@ TEST_F(BenchConfigTest, WrongTypes) {
   expect_file_error("controller:\n  mode: lqr\n  rate_hz: abc\n", 3, "controller.rate_hz",
                     "expected a number");
   EXPECT_TRUE(contains(error_with_file("controller:\n  mode: lqr\n  rate_hz: abc\n"), "'abc'"));
-  expect_file_error("controller:\n  mode: lqr\n  rate_hz: [500, 1000]\n", 3,
-                    "controller.rate_hz", "expected a number");
+  expect_file_error("controller:\n  mode: lqr\n  rate_hz: [500, 1000]\n", 3, "controller.rate_hz",
+                    "expected a number");
   expect_file_error("bench:\n  seed: 1\n  initial_euler_deg: 5\n", 3, "bench.initial_euler_deg",
                     "expected a list of 3 numbers");
   expect_file_error("bench:\n  seed: 1\n  initial_euler_deg: [1, 2]\n", 3,
@@ -294,12 +294,12 @@ TEST_F(BenchConfigTest, FastPoleMustExceedSlowPoleInLqrRcMode) {
   expect_file_error("controller:\n  mode: lqr_rc\n  compensator:\n    roll: {f_l_rad_s: 100}\n", 4,
                     "controller.compensator.roll.f_l_rad_s", "must exceed f_s_rad_s");
   expect_file_error(
-      "controller:\n  mode: lqr_rc\n  compensator:\n    yaw: {f_l_rad_s: 200, f_s_rad_s: 200}\n",
-      4, "controller.compensator.yaw.f_l_rad_s", "must exceed f_s_rad_s");
+      "controller:\n  mode: lqr_rc\n  compensator:\n    yaw: {f_l_rad_s: 200, f_s_rad_s: 200}\n", 4,
+      "controller.compensator.yaw.f_l_rad_s", "must exceed f_s_rad_s");
   // In lqr mode the compensator is unused and not checked.
   ConfigTree tree = load_config_dir(kConfigDir);
-  tree.merge_file(write("lqr.yaml",
-                        "controller:\n  mode: lqr\n  compensator:\n    roll: {f_l_rad_s: 100}\n"));
+  tree.merge_file(
+      write("lqr.yaml", "controller:\n  mode: lqr\n  compensator:\n    roll: {f_l_rad_s: 100}\n"));
   EXPECT_NO_THROW((void)build_bench_config(tree));
 }
 
@@ -408,8 +408,7 @@ TEST(DescribeConfigKeysTest, OneLinePerKeyWithTypeAndDescription) {
   EXPECT_TRUE(contains(line_of("controller.mode"), "(one of lqr|lqr_rc)"));
   EXPECT_TRUE(contains(line_of("bench.seed"), "(integer in [0, "));
   EXPECT_TRUE(contains(line_of("bench.initial_euler_deg"), "(list of 3 numbers in [-80, 80])"));
-  EXPECT_TRUE(
-      contains(line_of("perturbation.effectiveness_delta.pitch"), "(number in (-1, 1))"));
+  EXPECT_TRUE(contains(line_of("perturbation.effectiveness_delta.pitch"), "(number in (-1, 1))"));
   EXPECT_TRUE(contains(line_of("vehicle.mass_kg"), "(number in (0, 1000])  vehicle mass"));
 }
 

@@ -3,6 +3,7 @@
 #include "hilbench/server/config_tree.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
@@ -11,7 +12,6 @@
 #include <fstream>
 #include <random>
 #include <string>
-#include <unistd.h>
 
 namespace hilbench::server {
 namespace {
@@ -24,9 +24,9 @@ class ConfigTreeTest : public ::testing::Test {
   void SetUp() override {
     static std::atomic<int> counter{0};
     std::random_device rd;
-    dir_ = fs::temp_directory_path() /
-           ("hilbench_config_tree_test_" + std::to_string(::getpid()) + "_" +
-            std::to_string(counter++) + "_" + std::to_string(rd()));
+    dir_ =
+        fs::temp_directory_path() / ("hilbench_config_tree_test_" + std::to_string(::getpid()) +
+                                     "_" + std::to_string(counter++) + "_" + std::to_string(rd()));
     fs::create_directories(dir_);
   }
   void TearDown() override {

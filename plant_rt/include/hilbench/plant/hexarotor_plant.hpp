@@ -45,7 +45,12 @@ struct ActuatorInput {
 };
 
 struct ExternalInput {
-  Eigen::Vector3d disturbance_rad_s2 = Eigen::Vector3d::Zero();  ///< paper order
+  Eigen::Vector3d disturbance_rad_s2 = Eigen::Vector3d::Zero();  ///< paper order, at the step start
+  /// When set, the disturbance at the middle and the end of the step: RK4 then evaluates the
+  /// time-varying disturbance at its stage times (4th order) instead of holding it (1st order).
+  bool disturbance_varies_over_step = false;
+  Eigen::Vector3d disturbance_mid_step_rad_s2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d disturbance_end_step_rad_s2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d wind_ned_m_s = Eigen::Vector3d::Zero();
 };
 
@@ -55,7 +60,8 @@ class HexarotorPlant {
   /// Throws std::invalid_argument naming the parameter (non-positive mass, |delta| >= 1, ...).
   HexarotorPlant(const VehicleParams& vehicle, const Perturbation& perturbation);
 
-  /// One RK4 step of dt_s with inputs held over the step.
+  /// One RK4 step of dt_s with actuator inputs held over the step (the disturbance may vary,
+  /// see ExternalInput).
   void step(PlantState& state, const ActuatorInput& actuators, const ExternalInput& external,
             double dt_s) const;
 

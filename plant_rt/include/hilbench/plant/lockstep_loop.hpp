@@ -11,7 +11,7 @@
 //   3. port.on_physics_tick(t, truth, actuators)  (the controller runs on its own divider there)
 //   (the disturbances at t and the wind advanced to t are computed first, for the accelerometer)
 //   4. the IMU accumulates the truth at t over the coming step
-//   5. RK4 step of 1 / physics_rate_hz with actuators and disturbances held
+//   5. RK4 step of 1 / physics_rate_hz, actuators held, disturbances at the RK4 stage times
 // No allocation, lock or I/O inside run_ticks().
 #include <cstdint>
 

@@ -1,0 +1,43 @@
+// Fixed-step RK4 at the configured physics rate: halving the step (1 kHz -> 2 kHz physics, same
+// 1 kHz controller) changes every paper metric by under 1 % (issue requirement), for every run of
+// the paper campaign.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hilbench/controller/axes.hpp"
+#include "integration_helpers.hpp"
+
+namespace hilbench::server {
+namespace {
+
+void expect_within_one_percent(double coarse, double fine, const std::string& what) {
+  const double scale = std::max(std::abs(fine), 1e-9);
+  EXPECT_LT(std::abs(coarse - fine) / scale, 0.01) << what << ": " << coarse << " vs " << fine;
+}
+
+class StepHalving : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(StepHalving, PaperMetricsChangeUnderOnePercent) {
+  const BenchConfig coarse_config = testing::paper_run_config(GetParam());
+  ASSERT_EQ(coarse_config.physics_rate_hz, 1000.0);
+  const BenchConfig fine_config =
+      testing::paper_run_config(GetParam(), {"bench.physics_rate_hz=2000"});
+  const RunMetrics coarse = run_lockstep(coarse_config, false).metrics;
+  const RunMetrics fine = run_lockstep(fine_config, false).metrics;
+  ASSERT_EQ(coarse.diverged, fine.diverged);
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::string name = GetParam() + " " + std::string(controller::kAxisNames[axis]);
+    expect_within_one_percent(coarse.axes[axis].max_abs_error_deg, fine.axes[axis].max_abs_error_deg,
+                              name + " max |e1|");
+    expect_within_one_percent(coarse.axes[axis].rms_error_deg, fine.axes[axis].rms_error_deg,
+                              name + " rms e1");
+    expect_within_one_percent(coarse.axes[axis].max_abs_u, fine.axes[axis].max_abs_u, name + " max |u|");
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperCampaign, StepHalving, ::testing::ValuesIn(testing::paper_run_names()),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace hilbench::server
