@@ -135,9 +135,11 @@ StateVector derivative(const DynamicsModel& model, const StateVector& x, const H
   const Eigen::Vector3d& inertia = vp.inertia_diag_kg_m2;
   const Eigen::Vector3d angular_momentum =
       inertia.cwiseProduct(omega) + Eigen::Vector3d(0.0, 0.0, rotor_momentum_z);
+  // The effectiveness perturbation scales everything the rotors do to the body on an axis,
+  // the spin-up reaction included (it acts like a yaw lead term of the drag torque).
   const Eigen::Vector3d torque =
-      model.effectiveness_body.cwiseProduct(rotor_torque) + inputs.disturbance_torque_body_nm +
-      Eigen::Vector3d(0.0, 0.0, reaction_torque_z) - omega.cross(angular_momentum);
+      model.effectiveness_body.cwiseProduct(rotor_torque + Eigen::Vector3d(0.0, 0.0, reaction_torque_z)) +
+      inputs.disturbance_torque_body_nm - omega.cross(angular_momentum);
 
   xdot.segment<3>(kP) = x.segment<3>(kV);
   xdot.segment<3>(kV) = Eigen::Vector3d(0.0, 0.0, vp.gravity_m_s2) +

@@ -32,7 +32,7 @@ nlohmann::json delay_case_json(const controller::DelayCaseStability& d) {
 }
 
 std::string rate_text(double hz) {
-  if (hz <= 0) return "none in the searched range";
+  if (hz <= 0) return "none between the search limits (see hilbench analyze)";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.0f Hz", hz);
   return buf;

@@ -11,6 +11,14 @@ std::string at(const std::string& file, const YAML::Node& node) {
   return file + ":" + std::to_string(node.Mark().line + 1);
 }
 
+// "file:line" of a key of a map (its value may be null and then has no position of its own).
+std::string key_at(const std::string& file, const YAML::Node& map, const std::string& key) {
+  for (const auto& item : map) {
+    if (item.first.Scalar() == key) return at(file, item.first);
+  }
+  return file;
+}
+
 bool is_safe_name(const std::string& name) {
   if (name.empty() || name.size() > 64) return false;
   for (char ch : name) {
@@ -29,8 +37,12 @@ std::string scalar(const std::string& file, const YAML::Node& parent, const char
 
 void reject_unknown(const std::string& file, const YAML::Node& map,
                     const std::set<std::string>& allowed, const std::string& where) {
+  std::set<std::string> seen;
   for (const auto& item : map) {
     const std::string key = item.first.Scalar();
+    if (!seen.insert(key).second) {
+      throw ConfigError(at(file, item.first) + ": " + where + key + ": appears twice");
+    }
     if (allowed.count(key) == 0) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -61,7 +73,8 @@ Campaign load_campaign(const std::string& path, const ConfigTree& base,
   c.file = path;
   c.name = scalar(path, root, "campaign");
   if (!is_safe_name(c.name)) {
-    throw ConfigError(path + ":1: campaign: the name must be 1-64 characters of a-z 0-9 _ -");
+    const std::string where = root["campaign"] ? key_at(path, root, "campaign") : path + ":1";
+    throw ConfigError(where + ": campaign: the name must be 1-64 characters of a-z 0-9 _ -");
   }
   c.description = scalar(path, root, "description");
   c.defaults = root["defaults"] ? root["defaults"] : YAML::Node(YAML::NodeType::Map);
@@ -69,7 +82,7 @@ Campaign load_campaign(const std::string& path, const ConfigTree& base,
 
   const YAML::Node runs = root["runs"];
   if (!runs || !runs.IsSequence() || runs.size() == 0) {
-    throw ConfigError(path + ": runs: expected a non-empty list of runs");
+    throw ConfigError(key_at(path, root, "runs") + ": runs: expected a non-empty list of runs");
   }
   std::set<std::string> names;
   for (const YAML::Node& node : runs) {
@@ -87,7 +100,10 @@ Campaign load_campaign(const std::string& path, const ConfigTree& base,
     run.description = scalar(path, node, "description");
     run.figure = scalar(path, node, "figure");
     run.set = node["set"] ? node["set"] : YAML::Node(YAML::NodeType::Map);
-    if (!run.set.IsMap()) throw ConfigError(at(path, run.set) + ": set: expected a map of key: value");
+    if (!run.set.IsMap()) {
+      // A null node (`set:` with nothing after it) has no position of its own: use the run's.
+      throw ConfigError(key_at(path, node, "set") + ": set: expected a map of key: value");
+    }
     c.runs.push_back(run);
   }
   for (const CampaignRun& run : c.runs) {

@@ -1,6 +1,7 @@
 #include "hilbench/server/config_tree.hpp"
 
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace hilbench::server {
@@ -36,12 +37,16 @@ void ConfigTree::merge_node(const YAML::Node& map, const std::string& file) {
 
 void ConfigTree::merge_leaves(const YAML::Node& node, const std::string& prefix,
                               const std::string& file) {
+  std::set<std::string> seen;  // YAML forbids duplicate keys; yaml-cpp keeps both silently
   for (const auto& item : node) {
     const int line = item.first.Mark().line + 1;
     if (!item.first.IsScalar()) {
       throw ConfigError(file + ":" + std::to_string(line) + ": keys must be plain names");
     }
     const std::string key = prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar();
+    if (!seen.insert(item.first.Scalar()).second) {
+      throw ConfigError(file + ":" + std::to_string(line) + ": " + key + ": appears twice");
+    }
     if (item.second.IsMap()) {
       merge_leaves(item.second, key, file);
     } else if (item.second.IsNull()) {

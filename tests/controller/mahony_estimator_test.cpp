@@ -32,6 +32,7 @@ TEST(MahonyEstimator, ConvergesFromAWrongAttitudeAndLearnsTheGyroBias) {
   MahonyParams p;
   p.proportional_gain = 2.0;
   p.integral_gain = 0.3;
+  p.mag_weight = 0.5;
   const MahonyEstimator est(p, kField);
   const Eigen::Quaterniond truth = quaternion_from_euler_paper({0.05, -0.1, 0.3});
   const Eigen::Vector3d bias(0.01, -0.02, 0.015);

@@ -24,6 +24,18 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
+// The 1-based line of the first line of `path` that starts with `prefix`.
+int line_starting_with(const std::string& path, const std::string& prefix) {
+  std::ifstream in(path);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++n;
+    if (line.rfind(prefix, 0) == 0) return n;
+  }
+  ADD_FAILURE() << "no line starting with '" << prefix << "' in " << path;
+  return 0;
+}
+
 const CampaignRun& find_run(const Campaign& campaign, const std::string& name) {
   for (const CampaignRun& run : campaign.runs) {
     if (run.name == name) return run;
@@ -167,7 +179,9 @@ TEST_F(CampaignTest, PrecedenceBaseDefaultsRunSetThenCommandLine) {
   EXPECT_EQ(ws.seed, 4u);
   EXPECT_EQ(with_set.find("controller.rate_hz")->source.describe(), path_ + ":9");
   EXPECT_EQ(with_set.find("bench.duration_s")->source.describe(), path_ + ":4");
-  EXPECT_EQ(with_set.find("bench.settle_time_s")->source.describe(), kConfigDir + "/bench.yaml:6");
+  EXPECT_EQ(with_set.find("bench.settle_time_s")->source.describe(),
+            kConfigDir + "/bench.yaml:" +
+                std::to_string(line_starting_with(kConfigDir + "/bench.yaml", "  settle_time_s:")));
 
   const BenchConfig wo = build_bench_config(run_tree(base_, c, c.runs[1], {}));
   EXPECT_EQ(wo.attitude.rate_hz, 500.0);
@@ -190,7 +204,9 @@ TEST_F(CampaignTest, RunTreeLeavesTheBaseTreeAlone) {
   EXPECT_EQ(base_.find("controller.feedback")->value.Scalar(), "true_state");
   EXPECT_EQ(base_.find("bench.seed")->value.as<int>(), 1);
   EXPECT_EQ(base_.find("controller.lqr.yaw.q_diag")->value[0].as<double>(), 100.0);
-  EXPECT_EQ(base_.find("controller.rate_hz")->source.describe(), kConfigDir + "/controller.yaml:6");
+  EXPECT_EQ(base_.find("controller.rate_hz")->source.describe(),
+            kConfigDir + "/controller.yaml:" +
+                std::to_string(line_starting_with(kConfigDir + "/controller.yaml", "  rate_hz:")));
   // And the runs do not leak into each other: run a after run e still has 1 kHz.
   const BenchConfig a = build_bench_config(run_tree(base_, c, find_run(c, "a_nominal_lqr"), {}));
   EXPECT_EQ(a.attitude.rate_hz, 1000.0);
@@ -241,11 +257,29 @@ TEST_F(CampaignTest, BadCampaignName) {
   EXPECT_TRUE(contains(load_error("runs:\n  - name: a\n"), path_ + ":1: campaign:"));
 }
 
+// Regression: the empty-runs error used to name no line.
+TEST_F(CampaignTest, EmptyRunsListNamesItsLine) {
+  const std::string message = load_error("campaign: x\nruns: []\n");
+  EXPECT_TRUE(contains(message, path_ + ":2: runs:")) << message;
+}
+
+// Regression: a bad campaign name used to be reported on line 1 wherever it was.
+TEST_F(CampaignTest, BadCampaignNameNamesItsLine) {
+  const std::string message = load_error(
+      "# header\n"
+      "# comment\n"
+      "campaign: Paper X\n"
+      "runs:\n"
+      "  - name: a\n");
+  EXPECT_TRUE(contains(message, path_ + ":3: campaign:")) << message;
+}
+
 TEST_F(CampaignTest, RunsMustBeANonEmptyList) {
-  EXPECT_TRUE(contains(load_error("campaign: x\nruns: []\n"), path_ + ": runs:"));
-  EXPECT_TRUE(contains(load_error("campaign: x\nruns:\n"), path_ + ": runs:"));
+  EXPECT_TRUE(contains(load_error("campaign: x\nruns: []\n"), path_));
+  EXPECT_TRUE(contains(load_error("campaign: x\nruns: []\n"), "runs: expected a non-empty list"));
+  EXPECT_TRUE(contains(load_error("campaign: x\nruns:\n"), path_ + ":2: runs:"));
   EXPECT_TRUE(contains(load_error("campaign: x\n"), path_ + ": runs:"));
-  EXPECT_TRUE(contains(load_error("campaign: x\nruns: {name: a}\n"), path_ + ": runs:"));
+  EXPECT_TRUE(contains(load_error("campaign: x\nruns: {name: a}\n"), path_ + ":2: runs:"));
   EXPECT_TRUE(contains(load_error("campaign: x\nruns:\n  - just_text\n"), path_ + ":3: runs:"));
 }
 

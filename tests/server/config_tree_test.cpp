@@ -148,12 +148,13 @@ TEST_F(ConfigTreeTest, YamlSyntaxErrorNamesFileAndLine) {
   EXPECT_EQ(message.rfind(path + ":", 0), 0u) << message;
   EXPECT_NE(message.find("YAML syntax error"), std::string::npos) << message;
 
-  const std::string tabbed = write("tab.yaml",
-                                   "controller:\n"
-                                   "  rate_hz: 500\n"
-                                   "  mode: lqr: lqr_rc\n");
-  const std::string tab_message = error_of([&] { tree.merge_file(tabbed); });
-  EXPECT_NE(tab_message.find(tabbed + ":3: YAML syntax error"), std::string::npos) << tab_message;
+  const std::string bad_colon = write("bad_colon.yaml",
+                                      "controller:\n"
+                                      "  rate_hz: 500\n"
+                                      "  mode: lqr: lqr_rc\n");
+  const std::string colon_message = error_of([&] { tree.merge_file(bad_colon); });
+  EXPECT_NE(colon_message.find(bad_colon + ":3: YAML syntax error"), std::string::npos)
+      << colon_message;
 }
 
 TEST_F(ConfigTreeTest, TopLevelMustBeAMap) {
@@ -172,6 +173,18 @@ TEST_F(ConfigTreeTest, KeyWithoutValueNamesFileLineAndKey) {
   const std::string message = error_of([&] { tree.merge_file(path); });
   EXPECT_NE(message.find(path + ":3:"), std::string::npos) << message;
   EXPECT_NE(message.find("controller.rate_hz"), std::string::npos) << message;
+}
+
+TEST_F(ConfigTreeTest, DuplicateKeyIsAnErrorNotASilentOverride) {
+  const std::string path = write("dup.yaml",
+                                 "controller:\n"
+                                 "  rate_hz: 500\n"
+                                 "  rate_hz: 1000\n");
+  ConfigTree tree;
+  const std::string message = error_of([&] { tree.merge_file(path); });
+  EXPECT_NE(message.find(path + ":3:"), std::string::npos) << message;
+  EXPECT_NE(message.find("controller.rate_hz"), std::string::npos) << message;
+  EXPECT_NE(message.find("twice"), std::string::npos) << message;
 }
 
 TEST(ConfigTreeNodeTest, MergeNodeAcceptsDottedKeysAndNestedMaps) {

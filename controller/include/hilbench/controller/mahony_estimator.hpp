@@ -26,7 +26,7 @@ struct MahonyParams {
   double proportional_gain = 1.0;    ///< k_p [1/s]
   double integral_gain = 0.05;       ///< k_i [1/s^2]
   double accel_weight = 1.0;         ///< k_acc
-  double mag_weight = 0.5;           ///< k_mag, 0 disables the magnetometer
+  double mag_weight = 0.1;           ///< k_mag, 0 disables the magnetometer
   double accel_gate_fraction = 0.15;
   double gravity_m_s2 = 9.80665;
   double max_bias_rad_s = 0.1;       ///< the bias estimate is clamped to +/- this

@@ -6,9 +6,11 @@
 //   v' = g e_z + R(q) F_body / m,           F_body = [0, 0, -sum T_k] - D (R^T (v - wind))
 //   q' = 1/2 q (x) [0, omega]               (renormalized after each step)
 //   J omega' = tau - omega x (J omega + h_rotors) - h_rotors'
-//            = tau - omega x (J omega + h_rotors) + J_r sum_k s_k w_k' e_z
+//            = tau - omega x (J omega + h_rotors)   (h_rotors' enters tau as the reaction)
 //     (spinning up an even, CCW rotor pushes the body clockwise seen from above: +z, like its drag)
-//     tau = diag(1 + delta_body) sum_k [r_k x (0,0,-T_k) + s_k Q_k e_z] + J_true body(w_dist)
+//     tau = diag(1 + delta_body) (sum_k [r_k x (0,0,-T_k) + s_k Q_k e_z] + J_r sum_k s_k w_k' e_z)
+//           + J_true body(w_dist)
+//     (delta scales everything the rotors do to the body on an axis, the spin-up reaction too)
 //     h_rotors = J_r sum_k (-s_k) w_k e_z  (gyroscopic term; even rotors spin CCW seen from above)
 //   w_k' = (w_ss,k - w_k) / tau_motor,     w_ss,k = w_max cmd_k / 8191
 //   T_k = health_k k_f w_k^2,  Q_k = health_k k_m w_k^2

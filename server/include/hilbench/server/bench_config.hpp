@@ -1,8 +1,10 @@
 #pragma once
-// Everything one lockstep run needs, typed and validated. Defaults (in code and in config/*.yaml,
-// which a test keeps in agreement) are the paper's values: the simulation set of section 5 for
-// the controller, the disturbances w_i, and a vehicle whose linearization at hover has the
-// paper's nominal effectiveness aN.
+// Everything one lockstep run needs, typed and validated. The shipped config/*.yaml set every key
+// (a test checks it) to the project's defaults, the paper's values: the simulation set of
+// section 5 for the controller, the disturbances w_i, and a vehicle whose linearization at hover
+// has the paper's nominal effectiveness aN. A key missing from a user's files keeps the code
+// default of its struct: the same vehicle and controller, but ideal sensors, no disturbance and
+// no reference motion.
 #include <cstdint>
 #include <string>
 #include <vector>
