@@ -14,6 +14,8 @@ option(HILBENCH_BUILD_TESTS "Build unit and integration tests" ON)
 option(HILBENCH_BUILD_BENCHMARKS "Build benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Werror -Wpedantic)
+# Nothing reads errno after a maths call; without it sqrt/round/lround inline on the hot path.
+add_compile_options(-fno-math-errno)
 if(HILBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

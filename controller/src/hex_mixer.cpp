@@ -19,6 +19,7 @@ double spread(const RotorVector& t) { return t.maxCoeff() - t.minCoeff(); }
 // tightest of the pairwise limits s <= (limit - (b_i - b_j)) / (p_i - p_j) for p_i > p_j:
 // exact, 30 pairs, no iteration.
 double largest_fitting_scale(const RotorVector& base, const RotorVector& part, double limit) {
+  if (spread(base + part) <= limit) return 1.0;  // the common, unsaturated case
   double scale = 1.0;
   for (int i = 0; i < kMixerRotorCount; ++i) {
     for (int j = 0; j < kMixerRotorCount; ++j) {
@@ -71,10 +72,10 @@ MixerOutput HexMixer::mix(double thrust_n, const Eigen::Vector3d& u_paper) const
   MixerOutput out;
   const Eigen::Vector3d torque_body_nm =
       body_from_paper(geometry_.torque_per_unit_nm.cwiseProduct(u_paper));
-  const Eigen::Vector4d roll_pitch_wrench(torque_body_nm.x(), torque_body_nm.y(), 0.0, 0.0);
-  const Eigen::Vector4d yaw_wrench(0.0, 0.0, torque_body_nm.z(), 0.0);
-  RotorVector roll_pitch = allocation_pinv_ * roll_pitch_wrench;
-  const RotorVector yaw = allocation_pinv_ * yaw_wrench;
+  // M^+ [tau; 0] split into its roll/pitch and yaw parts (columns 0-1 and 2 of M^+).
+  RotorVector roll_pitch = allocation_pinv_.col(0) * torque_body_nm.x() +
+                           allocation_pinv_.col(1) * torque_body_nm.y();
+  const RotorVector yaw = allocation_pinv_.col(2) * torque_body_nm.z();
 
   // 3. roll/pitch alone does not fit: keep its direction, shrink it.
   const double rp_spread = spread(roll_pitch);
@@ -103,7 +104,8 @@ MixerOutput HexMixer::mix(double thrust_n, const Eigen::Vector3d& u_paper) const
   for (int k = 0; k < kMixerRotorCount; ++k) {
     const double thrust_k = std::clamp(offset + attitude[k], 0.0, max_thrust_n_);
     const double speed_rad_s = std::sqrt(thrust_k / k_f);
-    const int command = static_cast<int>(std::lround(speed_rad_s / w_max * 8191.0));
+    // Non-negative, so adding 0.5 and truncating rounds to nearest (lround is a libm call).
+    const int command = static_cast<int>(speed_rad_s / w_max * 8191.0 + 0.5);
     out.esc_command[k] = std::clamp(command, 0, 8191);
     const double speed_quantized = w_max * out.esc_command[k] / 8191.0;
     thrust_quantized[k] = k_f * speed_quantized * speed_quantized;

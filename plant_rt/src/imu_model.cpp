@@ -39,11 +39,19 @@ Eigen::Vector3d standard_normal3(RandomState& random) {
   return {x, y, z};
 }
 
+/// Nearest integer (ties to even) for |x| < 2^51 by the float-adding trick, without a libm call
+/// (std::round is not inlined on baseline x86-64). |x| here is at most full_scale / lsb.
+double round_to_nearest(double x) {
+  constexpr double kShift = 0x1.8p52;
+  volatile double shifted = x + kShift;  // volatile: keep the rounding step from being folded
+  return shifted - kShift;
+}
+
 /// Q_lsb(sat(v)): saturate to +/- full_scale, then round to the nearest LSB (if lsb > 0).
 Eigen::Vector3d saturate_quantize(const InertialAxisParams& p, Eigen::Vector3d v) {
   for (int i = 0; i < 3; ++i) {
     v(i) = std::clamp(v(i), -p.full_scale, p.full_scale);
-    if (p.lsb > 0.0) v(i) = std::round(v(i) / p.lsb) * p.lsb;
+    if (p.lsb > 0.0) v(i) = round_to_nearest(v(i) / p.lsb) * p.lsb;
   }
   return v;
 }

@@ -84,6 +84,7 @@ int run_sim_command(const CommonOptions& common, const SimOptions& options) {
   write_json(summary_path.string(), summary);
   std::printf("summary: %s\n", summary_path.c_str());
 
+  std::fflush(stdout);  // keep our lines ahead of the plotting script's
   if (!options.no_plots) {
     const std::string command = std::string("python3 '") + HILBENCH_SCRIPTS_DIR +
                                 "/plot_campaign.py' '" + options.out_dir + "'";

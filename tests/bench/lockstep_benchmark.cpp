@@ -1,9 +1,13 @@
 // Lockstep throughput: simulated seconds per wall second of the full loop (plant RK4 at 1 kHz,
 // IMU + magnetometer models, Mahony estimator on the IMU, attitude controller with the robust
 // compensator at 1 kHz, altitude hold, mixer), with the paper's disturbances and no time-series
-// logging. Prints one line per repetition and the median.
+// logging. Prints one line per repetition, then the best and the median. Wall time is what the
+// issue asks for; on a shared VM it includes time stolen by neighbours, so the thread's CPU time
+// is printed too (the best repetition is the machine's capability, the median what you get).
 //
 //   usage: lockstep_benchmark [simulated_seconds_per_repetition=60] [repetitions=5]
+#include <time.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -25,18 +29,29 @@ int main(int argc, char** argv) {
   tree.apply_assignment("bench.duration_s=" + std::to_string(duration_s), "benchmark");
   const BenchConfig config = build_bench_config(tree);
 
-  std::vector<double> factors;
+  auto thread_cpu_s = [] {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  };
+  std::vector<double> wall_factors;
+  std::vector<double> cpu_factors;
   for (int r = 0; r < repetitions; ++r) {
+    const double cpu_start = thread_cpu_s();
     const RunResult result = run_lockstep(config, false);
+    const double cpu_s = thread_cpu_s() - cpu_start;
     const double factor = result.metrics.simulated_time_s / result.wall_time_s;
-    factors.push_back(factor);
-    std::printf("repetition %d: %.1f simulated s in %.3f wall s = %.0fx real time (%.0f ns per 1 kHz tick)%s\n",
+    wall_factors.push_back(factor);
+    cpu_factors.push_back(result.metrics.simulated_time_s / cpu_s);
+    std::printf("repetition %d: %.1f simulated s in %.3f wall s = %.0fx real time (%.0f ns per 1 kHz tick; CPU %.0fx)%s\n",
                 r + 1, result.metrics.simulated_time_s, result.wall_time_s, factor,
                 1e9 * result.wall_time_s / static_cast<double>(result.metrics.physics_steps),
-                result.metrics.diverged ? " DIVERGED" : "");
+                cpu_factors.back(), result.metrics.diverged ? " DIVERGED" : "");
   }
-  std::sort(factors.begin(), factors.end());
-  std::printf("lockstep 1 kHz physics + 1 kHz controller + estimator: median %.0fx real time (min %.0fx, max %.0fx)\n",
-              factors[factors.size() / 2], factors.front(), factors.back());
+  std::sort(wall_factors.begin(), wall_factors.end());
+  std::sort(cpu_factors.begin(), cpu_factors.end());
+  std::printf("lockstep 1 kHz physics + 1 kHz controller + estimator: best %.0fx, median %.0fx real time (wall); best %.0fx, median %.0fx per CPU second\n",
+              wall_factors.back(), wall_factors[wall_factors.size() / 2], cpu_factors.back(),
+              cpu_factors[cpu_factors.size() / 2]);
   return 0;
 }
