@@ -47,6 +47,11 @@ DynamicsModel make_dynamics_model(const VehicleParams& true_params,
     model.rotor_position_m[k] = rotor_position_m(true_params, k);
     model.yaw_sign[k] = rotor_yaw_sign(k);
   }
+  model.inverse_inertia_1_kg_m2 = true_params.inertia_diag_kg_m2.cwiseInverse();
+  model.inverse_mass_1_kg = 1.0 / true_params.mass_kg;
+  model.inverse_motor_time_constant_1_s = 1.0 / true_params.rotor.motor_time_constant_s;
+  model.drag_to_thrust_m = true_params.rotor.drag_coefficient_nm_per_rad2_s2 /
+                           true_params.rotor.thrust_coefficient_n_per_rad2_s2;
   return model;
 }
 
@@ -111,8 +116,7 @@ StateVector derivative(const DynamicsModel& model, const StateVector& x, const H
   // Rotor torques (FRD): r_k x (0, 0, -T_k) = (-y_k T_k, x_k T_k, 0), drag reaction s_k Q_k e_z.
   // The rotor lag w_k' and the rotor momentum h = J_r sum_k (-s_k) w_k e_z (an even rotor spins
   // CCW seen from above, i.e. about -z_body) enter the body equation below.
-  const double km_over_kf =
-      vp.rotor.drag_coefficient_nm_per_rad2_s2 / vp.rotor.thrust_coefficient_n_per_rad2_s2;
+  const double km_over_kf = model.drag_to_thrust_m;
   Eigen::Vector3d rotor_torque = Eigen::Vector3d::Zero();
   double rotor_momentum_z = 0.0;
   double reaction_torque_z = 0.0;
@@ -125,7 +129,7 @@ StateVector derivative(const DynamicsModel& model, const StateVector& x, const H
     const double s = model.yaw_sign[k];
     rotor_torque += Eigen::Vector3d(-r.y() * thrust, r.x() * thrust, s * km_over_kf * thrust);
     const double w = x(kRotor + k);
-    const double w_dot = (inputs.steady_speed_rad_s[k] - w) / vp.rotor.motor_time_constant_s;
+    const double w_dot = (inputs.steady_speed_rad_s[k] - w) * model.inverse_motor_time_constant_1_s;
     xdot(kRotor + k) = w_dot;
     rotor_momentum_z -= s * vp.rotor.inertia_kg_m2 * w;
     // Spinning a rotor up changes h; the motor's reaction on the body is -h' = J_r s_k w_k' e_z.
@@ -144,13 +148,13 @@ StateVector derivative(const DynamicsModel& model, const StateVector& x, const H
   xdot.segment<3>(kP) = x.segment<3>(kV);
   xdot.segment<3>(kV) = Eigen::Vector3d(0.0, 0.0, vp.gravity_m_s2) +
                         r_world_from_body *
-                            body_force_at(model, r_world_from_body, x, inputs, total_thrust) /
-                            vp.mass_kg;
+                            body_force_at(model, r_world_from_body, x, inputs, total_thrust) *
+                            model.inverse_mass_1_kg;
   // q' = 1/2 q (x) [0, omega]  (Hamilton product, scalar first).
   const Eigen::Vector3d qv = q.vec();
   xdot(kQ) = -0.5 * qv.dot(omega);
   xdot.segment<3>(kQ + 1) = 0.5 * (q.w() * omega + qv.cross(omega));
-  xdot.segment<3>(kOmega) = torque.cwiseQuotient(inertia);
+  xdot.segment<3>(kOmega) = torque.cwiseProduct(model.inverse_inertia_1_kg_m2);
   return xdot;
 }
 

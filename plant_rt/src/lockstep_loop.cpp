@@ -44,15 +44,12 @@ LockstepState LockstepLoop::initial_state(const PlantState& plant_state, std::ui
 void LockstepLoop::step_once(LockstepState& state, FlightControllerPort& port) const {
   const double time_s = static_cast<double>(state.tick) * period_s_;
   ExternalInput external;
-  external.disturbance_rad_s2 = state.tick == 0
-                                    ? disturbances_.angular_acceleration_rad_s2(time_s)
-                                    : state.disturbance_at_tick_rad_s2;
+  const DisturbanceOverStep disturbance =
+      disturbances_.sample_step(state.disturbance, time_s, period_s_);
+  external.disturbance_rad_s2 = disturbance.start_rad_s2;
   external.disturbance_varies_over_step = true;
-  external.disturbance_mid_step_rad_s2 =
-      disturbances_.angular_acceleration_rad_s2(time_s + 0.5 * period_s_);
-  external.disturbance_end_step_rad_s2 =
-      disturbances_.angular_acceleration_rad_s2(static_cast<double>(state.tick + 1) * period_s_);
-  state.disturbance_at_tick_rad_s2 = external.disturbance_end_step_rad_s2;
+  external.disturbance_mid_step_rad_s2 = disturbance.mid_rad_s2;
+  external.disturbance_end_step_rad_s2 = disturbance.end_rad_s2;
   external.wind_ned_m_s = disturbances_.advance_wind(state.disturbance, period_s_);
   const Eigen::Vector3d specific_force =
       plant_.specific_force_body_m_s2(state.plant, state.actuators, external);

@@ -90,3 +90,32 @@ TEST(Disturbances, RejectsNegativeStdAndNonPositiveTimeConstant) {
 
 }  // namespace
 }  // namespace hilbench::plant
+
+namespace hilbench::plant {
+namespace {
+
+// The phasor-rotation sampling used by the lockstep loop agrees with direct evaluation at the
+// start, middle and end of every step, across re-anchoring and a step disturbance.
+TEST(DisturbanceSampling, StepSamplesMatchDirectEvaluation) {
+  DisturbanceParams p;
+  p.sine_amplitude_rad_s2 = {2.0, 10.0, 20.0};
+  p.sine_frequency_rad_s = {10.0, 10.0, 10.0};
+  p.sine_phase_rad = {0.0, M_PI / 2.0, 0.3};
+  p.step_magnitude_rad_s2 = {0.5, 0.0, -1.0};
+  p.step_time_s = {1.2345, 0.0, 3.0};
+  const DisturbanceModel model(p);
+  DisturbanceState state;
+  const double dt = 1e-3;
+  double worst = 0.0;
+  for (int n = 0; n < 5000; ++n) {
+    const double t = n * dt;
+    const DisturbanceOverStep s = model.sample_step(state, t, dt);
+    worst = std::max(worst, (s.start_rad_s2 - model.angular_acceleration_rad_s2(t)).cwiseAbs().maxCoeff());
+    worst = std::max(worst, (s.mid_rad_s2 - model.angular_acceleration_rad_s2(t + 0.5 * dt)).cwiseAbs().maxCoeff());
+    worst = std::max(worst, (s.end_rad_s2 - model.angular_acceleration_rad_s2(t + dt)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-11);
+}
+
+}  // namespace
+}  // namespace hilbench::plant

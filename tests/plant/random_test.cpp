@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iterator>
 
 namespace hilbench::plant {
 namespace {
@@ -50,14 +51,26 @@ TEST(Random, StandardNormalMoments) {
   EXPECT_NEAR(std::sqrt(sum_sq / kN - mean * mean), 1.0, 0.01);
 }
 
-TEST(Random, BoxMullerCachesTheSpare) {
-  RandomState r = seed_random(9);
-  EXPECT_FALSE(r.has_spare_normal);
-  standard_normal(r);
-  EXPECT_TRUE(r.has_spare_normal);
-  const double spare = r.spare_normal;
-  EXPECT_EQ(standard_normal(r), spare);
-  EXPECT_FALSE(r.has_spare_normal);
+// The ziggurat's shape, not only its first two moments: the empirical CDF against Phi at points
+// across the body and into the tail (beyond r = 3.44, the tail sampler), and the kurtosis.
+TEST(Random, StandardNormalMatchesTheGaussianShape) {
+  RandomState r = seed_random(11);
+  constexpr int kN = 1000000;
+  const double points[] = {-3.6, -3.0, -2.0, -1.0, -0.5, 0.0, 0.3, 1.0, 2.0, 3.0, 3.6};
+  int below[std::size(points)] = {};
+  double sum_fourth = 0.0;
+  for (int i = 0; i < kN; ++i) {
+    const double z = standard_normal(r);
+    sum_fourth += z * z * z * z;
+    for (std::size_t p = 0; p < std::size(points); ++p) below[p] += z < points[p] ? 1 : 0;
+  }
+  for (std::size_t p = 0; p < std::size(points); ++p) {
+    const double phi = 0.5 * std::erfc(-points[p] / std::sqrt(2.0));
+    const double empirical = static_cast<double>(below[p]) / kN;
+    // Binomial standard error sqrt(phi (1 - phi) / N) <= 5e-4; allow 5 of them.
+    EXPECT_NEAR(empirical, phi, 5.0 * std::sqrt(phi * (1.0 - phi) / kN) + 1e-6) << points[p];
+  }
+  EXPECT_NEAR(sum_fourth / kN, 3.0, 0.05);
 }
 
 }  // namespace

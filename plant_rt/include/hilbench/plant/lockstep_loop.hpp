@@ -35,9 +35,6 @@ struct LockstepState {
   ImuState imu{};
   MagState mag{};
   DisturbanceState disturbance{};
-  /// The disturbance at the end of the previous step = at the start of this one (saves its
-  /// evaluation; valid when tick > 0).
-  Eigen::Vector3d disturbance_at_tick_rad_s2 = Eigen::Vector3d::Zero();
 };
 
 class LockstepLoop {

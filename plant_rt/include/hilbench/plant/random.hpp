@@ -1,5 +1,6 @@
 #pragma once
-// Deterministic pseudo-random numbers: xoshiro256** seeded by splitmix64, Gaussian by Box-Muller.
+// Deterministic pseudo-random numbers: xoshiro256** seeded by splitmix64, Gaussian by the
+// ziggurat method (see random.cpp).
 // Written here (not <random> distributions) so that the same seed gives the same run bit for bit
 // on every standard library. Plain state, no allocation.
 #include <cstdint>
@@ -8,8 +9,6 @@ namespace hilbench::plant {
 
 struct RandomState {
   std::uint64_t s[4] = {0, 0, 0, 0};
-  bool has_spare_normal = false;
-  double spare_normal = 0.0;
 };
 
 RandomState seed_random(std::uint64_t seed);

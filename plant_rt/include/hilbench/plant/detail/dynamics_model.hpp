@@ -15,6 +15,11 @@ struct DynamicsModel {
   Eigen::Vector3d effectiveness_body = Eigen::Vector3d::Ones();  ///< 1 + delta, body order
   std::array<Eigen::Vector3d, kRotorCount> rotor_position_m{};
   std::array<double, kRotorCount> yaw_sign{};
+  // Reciprocals and ratios used on every evaluation (divisions cost ~20 cycles each).
+  Eigen::Vector3d inverse_inertia_1_kg_m2 = Eigen::Vector3d::Ones();
+  double inverse_mass_1_kg = 1.0;
+  double inverse_motor_time_constant_1_s = 1.0;
+  double drag_to_thrust_m = 0.0;  ///< k_m / k_f
 };
 
 }  // namespace hilbench::plant::detail
