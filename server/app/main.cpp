@@ -5,6 +5,7 @@
 #include <exception>
 #include <iostream>
 #include <stdexcept>
+#include <string>
 
 #include "commands.hpp"
 #include "hilbench/server/config_tree.hpp"
@@ -47,6 +48,17 @@ int main(int argc, char** argv) {
   CLI::App* config_cmd = app.add_subcommand("config", "validate and show the configuration");
   add_common(config_cmd);
   config_cmd->add_flag("--keys", config.list_keys, "list every key with its type, range and meaning");
+
+  // CLI11 reports a stray first argument only as "A subcommand is required"; name it instead.
+  if (argc > 1) {
+    const std::string first = argv[1];
+    const bool help = first == "-h" || first == "--help";
+    if (!help && first != "sim" && first != "analyze" && first != "config") {
+      std::fprintf(stderr, "hilbench: error: %s '%s': expected a subcommand: sim, analyze or config\n",
+                   first.rfind('-', 0) == 0 ? "unknown option" : "unknown subcommand", first.c_str());
+      return 2;
+    }
+  }
 
   try {
     app.parse(argc, argv);
