@@ -73,8 +73,8 @@ MixerOutput HexMixer::mix(double thrust_n, const Eigen::Vector3d& u_paper) const
   const Eigen::Vector3d torque_body_nm =
       body_from_paper(geometry_.torque_per_unit_nm.cwiseProduct(u_paper));
   // M^+ [tau; 0] split into its roll/pitch and yaw parts (columns 0-1 and 2 of M^+).
-  RotorVector roll_pitch = allocation_pinv_.col(0) * torque_body_nm.x() +
-                           allocation_pinv_.col(1) * torque_body_nm.y();
+  RotorVector roll_pitch =
+      allocation_pinv_.col(0) * torque_body_nm.x() + allocation_pinv_.col(1) * torque_body_nm.y();
   const RotorVector yaw = allocation_pinv_.col(2) * torque_body_nm.z();
 
   // 3. roll/pitch alone does not fit: keep its direction, shrink it.

@@ -32,7 +32,7 @@ Eigen::Vector3d DisturbanceModel::angular_acceleration_rad_s2(double time_s) con
 }
 
 DisturbanceOverStep DisturbanceModel::sample_step(DisturbanceState& state, double time_s,
-                                                 double dt_s) const {
+                                                  double dt_s) const {
   // Tick times n dt and the accumulated next_time_s may differ by rounding only.
   const bool continues = dt_s == state.step_s &&
                          std::abs(time_s - state.next_time_s) <= 1e-9 * std::max(1.0, time_s) &&

@@ -64,7 +64,8 @@ HeldInputs make_held_inputs(const DynamicsModel& model, const ActuatorInput& act
         model.true_params.rotor.max_speed_rad_s * command / static_cast<double>(kEscCommandMax);
     inputs.health[k] = std::clamp(actuators.rotor_health[k], 0.0, 1.0);
   }
-  inputs.disturbance_torque_body_nm = disturbance_torque_body_nm(model, external.disturbance_rad_s2);
+  inputs.disturbance_torque_body_nm =
+      disturbance_torque_body_nm(model, external.disturbance_rad_s2);
   inputs.wind_ned_m_s = external.wind_ned_m_s;
   return inputs;
 }
@@ -72,7 +73,8 @@ HeldInputs make_held_inputs(const DynamicsModel& model, const ActuatorInput& act
 Eigen::Vector3d disturbance_torque_body_nm(const DynamicsModel& model,
                                            const Eigen::Vector3d& disturbance_paper_rad_s2) {
   // J_true w (body order): with the nominal inertia this adds exactly w to omega'.
-  return model.true_params.inertia_diag_kg_m2.cwiseProduct(body_from_paper(disturbance_paper_rad_s2));
+  return model.true_params.inertia_diag_kg_m2.cwiseProduct(
+      body_from_paper(disturbance_paper_rad_s2));
 }
 
 StateVector pack(const PlantState& state) {
@@ -141,9 +143,9 @@ StateVector derivative(const DynamicsModel& model, const StateVector& x, const H
       inertia.cwiseProduct(omega) + Eigen::Vector3d(0.0, 0.0, rotor_momentum_z);
   // The effectiveness perturbation scales everything the rotors do to the body on an axis,
   // the spin-up reaction included (it acts like a yaw lead term of the drag torque).
-  const Eigen::Vector3d torque =
-      model.effectiveness_body.cwiseProduct(rotor_torque + Eigen::Vector3d(0.0, 0.0, reaction_torque_z)) +
-      inputs.disturbance_torque_body_nm - omega.cross(angular_momentum);
+  const Eigen::Vector3d torque = model.effectiveness_body.cwiseProduct(
+                                     rotor_torque + Eigen::Vector3d(0.0, 0.0, reaction_torque_z)) +
+                                 inputs.disturbance_torque_body_nm - omega.cross(angular_momentum);
 
   xdot.segment<3>(kP) = x.segment<3>(kV);
   xdot.segment<3>(kV) = Eigen::Vector3d(0.0, 0.0, vp.gravity_m_s2) +

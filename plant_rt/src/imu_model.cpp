@@ -99,14 +99,13 @@ ImuSample ImuModel::sample(ImuState& state, double time_s, const Eigen::Vector3d
   // in a real part, and std N_d sqrt(T) when T = 1 / f_s).
   const Eigen::Vector3d gyro_noise = standard_normal3(state.random);
   const Eigen::Vector3d accel_noise = standard_normal3(state.random);
-  out.gyro_rad_s = saturate_quantize(
-      gyro, scaled(gyro, omega_body_rad_s) + state.gyro_bias +
-                gyro.noise_density_per_sqrt_hz * sqrt_rate * gyro_noise);
-  out.accel_m_s2 = saturate_quantize(
-      accel, scaled(accel, specific_force_body_m_s2) + state.accel_bias +
-                 accel.noise_density_per_sqrt_hz * sqrt_rate * accel_noise);
-  out.delta_angle_rad = scaled(gyro, state.accumulated_angle_rad) +
-                        state.gyro_bias * interval_s +
+  out.gyro_rad_s =
+      saturate_quantize(gyro, scaled(gyro, omega_body_rad_s) + state.gyro_bias +
+                                  gyro.noise_density_per_sqrt_hz * sqrt_rate * gyro_noise);
+  out.accel_m_s2 =
+      saturate_quantize(accel, scaled(accel, specific_force_body_m_s2) + state.accel_bias +
+                                   accel.noise_density_per_sqrt_hz * sqrt_rate * accel_noise);
+  out.delta_angle_rad = scaled(gyro, state.accumulated_angle_rad) + state.gyro_bias * interval_s +
                         gyro.noise_density_per_sqrt_hz * sqrt_interval * gyro_noise;
   out.delta_velocity_m_s = scaled(accel, state.accumulated_velocity_m_s) +
                            state.accel_bias * interval_s +

@@ -5,8 +5,8 @@
 // wherever the same libm is used.
 #include "hilbench/plant/random.hpp"
 
-#include <cmath>
 #include <array>
+#include <cmath>
 
 namespace hilbench::plant {
 namespace {
@@ -26,7 +26,7 @@ constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (
 // threshold below which a draw is inside the layer's rectangle for certain, w[i] = x[i] / 2^31
 // maps a signed 32-bit draw to x, f[i] = f(x[i]).
 constexpr int kLayers = 128;
-constexpr double kTailStart = 3.442619855899;   // r
+constexpr double kTailStart = 3.442619855899;       // r
 constexpr double kLayerArea = 9.91256303526217e-3;  // v
 constexpr double kTwoTo31 = 2147483648.0;
 

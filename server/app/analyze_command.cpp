@@ -15,7 +15,8 @@ int run_analyze_command(const CommonOptions& common, const AnalyzeOptions& optio
   analysis.delta_steps = options.delta_steps;
   analysis.actuator_time_constant_s =
       options.no_actuator_lag ? 0.0 : config.vehicle.rotor.motor_time_constant_s;
-  const controller::SampledDataReport report = controller::analyze_sampled_data(config.attitude, analysis);
+  const controller::SampledDataReport report =
+      controller::analyze_sampled_data(config.attitude, analysis);
   if (options.json) {
     std::printf("%s\n", analysis_json(report).dump(2).c_str());
   } else {

@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   CLI::App* sim_cmd = app.add_subcommand(
       "sim", "run a campaign (or the configuration alone) in lockstep, as fast as the CPU allows");
   add_common(sim_cmd);
-  sim_cmd->add_option("--campaign", sim.campaign_file, "campaign file, e.g. config/campaigns/paper.yaml");
+  sim_cmd->add_option("--campaign", sim.campaign_file,
+                      "campaign file, e.g. config/campaigns/paper.yaml");
   sim_cmd->add_option("--out", sim.out_dir, "output directory")->capture_default_str();
   sim_cmd->add_option("--run", sim.only_runs, "run only the named campaign runs (repeatable)");
   sim_cmd->add_flag("--no-plots", sim.no_plots, "do not call the plotting script");
@@ -39,7 +40,8 @@ int main(int argc, char** argv) {
       "analyze", "sampled-data stability of the attitude loop over the perturbation range");
   add_common(analyze_cmd);
   analyze_cmd->add_flag("--json", analyze.json, "print JSON instead of text");
-  analyze_cmd->add_option("--delta-steps", analyze.delta_steps, "grid points over delta in [-0.8, 0.8]")
+  analyze_cmd
+      ->add_option("--delta-steps", analyze.delta_steps, "grid points over delta in [-0.8, 0.8]")
       ->capture_default_str()
       ->check(CLI::Range(2, 10001));
   analyze_cmd->add_flag("--no-actuator-lag", analyze.no_actuator_lag,
@@ -47,15 +49,17 @@ int main(int argc, char** argv) {
 
   CLI::App* config_cmd = app.add_subcommand("config", "validate and show the configuration");
   add_common(config_cmd);
-  config_cmd->add_flag("--keys", config.list_keys, "list every key with its type, range and meaning");
+  config_cmd->add_flag("--keys", config.list_keys,
+                       "list every key with its type, range and meaning");
 
   // CLI11 reports a stray first argument only as "A subcommand is required"; name it instead.
   if (argc > 1) {
     const std::string first = argv[1];
     const bool help = first == "-h" || first == "--help";
     if (!help && first != "sim" && first != "analyze" && first != "config") {
-      std::fprintf(stderr, "hilbench: error: %s '%s': expected a subcommand: sim, analyze or config\n",
-                   first.rfind('-', 0) == 0 ? "unknown option" : "unknown subcommand", first.c_str());
+      std::fprintf(
+          stderr, "hilbench: error: %s '%s': expected a subcommand: sim, analyze or config\n",
+          first.rfind('-', 0) == 0 ? "unknown option" : "unknown subcommand", first.c_str());
       return 2;
     }
   }

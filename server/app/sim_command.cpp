@@ -27,14 +27,15 @@ std::string stability_warning(const BenchConfig& config) {
 
 void print_run_line(const RunRecord& r) {
   const RunMetrics& m = r.result.metrics;
-  std::printf("%-28s max|e1| deg  pitch %8.4f  roll %8.4f  yaw %8.4f   sat %5.1f%%  %7.0fx real time%s\n",
-              r.name.c_str(), m.axes[0].max_abs_error_deg, m.axes[1].max_abs_error_deg,
-              m.axes[2].max_abs_error_deg,
-              m.simulated_time_s > r.config.settle_time_s
-                  ? 100.0 * m.saturation_time_s / (m.simulated_time_s - r.config.settle_time_s)
-                  : 0.0,
-              r.result.wall_time_s > 0 ? m.simulated_time_s / r.result.wall_time_s : 0.0,
-              m.diverged ? "   DIVERGED" : "");
+  std::printf(
+      "%-28s max|e1| deg  pitch %8.4f  roll %8.4f  yaw %8.4f   sat %5.1f%%  %7.0fx real time%s\n",
+      r.name.c_str(), m.axes[0].max_abs_error_deg, m.axes[1].max_abs_error_deg,
+      m.axes[2].max_abs_error_deg,
+      m.simulated_time_s > r.config.settle_time_s
+          ? 100.0 * m.saturation_time_s / (m.simulated_time_s - r.config.settle_time_s)
+          : 0.0,
+      r.result.wall_time_s > 0 ? m.simulated_time_s / r.result.wall_time_s : 0.0,
+      m.diverged ? "   DIVERGED" : "");
 }
 
 }  // namespace
@@ -48,7 +49,8 @@ int run_sim_command(const CommonOptions& common, const SimOptions& options) {
     campaign.file = "(command line)";
     campaign.name = "single";
     campaign.defaults = YAML::Node(YAML::NodeType::Map);
-    campaign.runs.push_back({"run", "the configuration directory as it is", "", YAML::Node(YAML::NodeType::Map)});
+    campaign.runs.push_back(
+        {"run", "the configuration directory as it is", "", YAML::Node(YAML::NodeType::Map)});
   }
   std::set<std::string> wanted(options.only_runs.begin(), options.only_runs.end());
   for (const std::string& name : wanted) {
@@ -58,16 +60,16 @@ int run_sim_command(const CommonOptions& common, const SimOptions& options) {
   }
 
   fs::create_directories(options.out_dir);
-  nlohmann::json summary = {{"campaign", campaign.name},
-                            {"description", campaign.description},
-                            {"campaign_file", campaign.file},
-                            {"config_dir", common.config_dir},
-                            {"set", common.assignments},
-                            {"runs", nlohmann::json::array()}};
+  nlohmann::json summary = {{"campaign", campaign.name},      {"description", campaign.description},
+                            {"campaign_file", campaign.file}, {"config_dir", common.config_dir},
+                            {"set", common.assignments},      {"runs", nlohmann::json::array()}};
   for (const CampaignRun& run : campaign.runs) {
     if (!wanted.empty() && wanted.count(run.name) == 0) continue;
-    RunRecord record{run.name, run.description, run.figure,
-                     build_bench_config(run_tree(base, campaign, run, common.assignments)), {}};
+    RunRecord record{run.name,
+                     run.description,
+                     run.figure,
+                     build_bench_config(run_tree(base, campaign, run, common.assignments)),
+                     {}};
     const std::string warning = stability_warning(record.config);
     if (!warning.empty()) std::fprintf(stderr, "%s: %s", run.name.c_str(), warning.c_str());
     record.result = run_lockstep(record.config, true);

@@ -20,7 +20,9 @@ nlohmann::json delay_case_json(const controller::DelayCaseStability& d) {
                       {"stable", p.stable},
                       {"eigenvalues", eig}});
   }
-  auto rate_or_null = [](double hz) { return hz > 0 ? nlohmann::json(hz) : nlohmann::json(nullptr); };
+  auto rate_or_null = [](double hz) {
+    return hz > 0 ? nlohmann::json(hz) : nlohmann::json(nullptr);
+  };
   return {{"one_sample_delay", d.one_sample_delay},
           {"stable_over_range", d.stable_over_range},
           {"worst_spectral_radius", d.worst_spectral_radius},
@@ -89,7 +91,8 @@ std::string analysis_warning(const controller::SampledDataReport& report) {
                     std::string(controller::kAxisNames[a.axis]).c_str(), report.config.rate_hz,
                     std::string(controller::to_string(report.config.discretization)).c_str(),
                     d->one_sample_delay ? "with a one-sample delay" : "without delay",
-                    d->worst_spectral_radius, d->worst_delta, rate_text(d->lowest_stable_rate_hz).c_str());
+                    d->worst_spectral_radius, d->worst_delta,
+                    rate_text(d->lowest_stable_rate_hz).c_str());
       w << line;
     }
   }
@@ -100,13 +103,14 @@ std::string analysis_text(const controller::SampledDataReport& report) {
   std::ostringstream out;
   const auto& c = report.config;
   char line[320];
-  std::snprintf(line, sizeof line,
-                "Sampled-data stability: mode %s, %.0f Hz, %s, delta in [%+.2f, %+.2f] (%d points), "
-                "actuator lag %.4f s\n",
-                c.mode == controller::ControlMode::kLqr ? "lqr" : "lqr_rc", c.rate_hz,
-                std::string(controller::to_string(c.discretization)).c_str(),
-                report.options.delta_min, report.options.delta_max, report.options.delta_steps,
-                report.options.actuator_time_constant_s);
+  std::snprintf(
+      line, sizeof line,
+      "Sampled-data stability: mode %s, %.0f Hz, %s, delta in [%+.2f, %+.2f] (%d points), "
+      "actuator lag %.4f s\n",
+      c.mode == controller::ControlMode::kLqr ? "lqr" : "lqr_rc", c.rate_hz,
+      std::string(controller::to_string(c.discretization)).c_str(), report.options.delta_min,
+      report.options.delta_max, report.options.delta_steps,
+      report.options.actuator_time_constant_s);
   out << line;
   for (const auto& a : report.axes) {
     const auto& d = a.design;

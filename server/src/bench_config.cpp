@@ -16,7 +16,8 @@ std::string where(const ConfigTree& tree, const std::string& key) {
   return entry != nullptr ? entry->source.describe() : std::string("(default)");
 }
 
-[[noreturn]] void cross_fail(const ConfigTree& tree, const std::string& key, const std::string& what) {
+[[noreturn]] void cross_fail(const ConfigTree& tree, const std::string& key,
+                             const std::string& what) {
   throw ConfigError(where(tree, key) + ": " + key + ": " + what);
 }
 
@@ -42,8 +43,8 @@ std::string closest_key(const std::string& key) {
 
 void check_cross_field_rules(const ConfigTree& tree, const BenchConfig& c) {
   if (c.settle_time_s >= c.duration_s) {
-    cross_fail(tree, "bench.settle_time_s", "must be shorter than bench.duration_s (" +
-                                                std::to_string(c.duration_s) + " s)");
+    cross_fail(tree, "bench.settle_time_s",
+               "must be shorter than bench.duration_s (" + std::to_string(c.duration_s) + " s)");
   }
   if (!divides(c.attitude.rate_hz, c.physics_rate_hz)) {
     cross_fail(tree, "controller.rate_hz",
@@ -84,7 +85,8 @@ BenchConfig build_bench_config(const ConfigTree& tree) {
     if (known.count(key) == 0) {
       const std::string suggestion = closest_key(key);
       schema::fail(entry, key,
-                   "unknown key" + (suggestion.empty() ? std::string() : " (did you mean " + suggestion + "?)"));
+                   "unknown key" + (suggestion.empty() ? std::string()
+                                                       : " (did you mean " + suggestion + "?)"));
     }
   }
   BenchConfig config;
@@ -129,8 +131,9 @@ ConfigTree load_config_dir(const std::string& config_dir) {
   for (const char* name : {"vehicle.yaml", "controller.yaml", "bench.yaml"}) {
     const std::filesystem::path path = std::filesystem::path(config_dir) / name;
     if (!std::filesystem::exists(path)) {
-      throw ConfigError(path.string() + ": missing (the config directory must hold vehicle.yaml, "
-                                        "controller.yaml and bench.yaml)");
+      throw ConfigError(path.string() +
+                        ": missing (the config directory must hold vehicle.yaml, "
+                        "controller.yaml and bench.yaml)");
     }
     tree.merge_file(path.string());
   }

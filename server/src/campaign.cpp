@@ -64,9 +64,11 @@ Campaign load_campaign(const std::string& path, const ConfigTree& base,
   try {
     root = YAML::Load(text.str());
   } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) +
+                      ": YAML syntax error: " + e.msg);
   }
-  if (!root.IsMap()) throw ConfigError(path + ":1: a campaign file is a map with 'campaign' and 'runs'");
+  if (!root.IsMap())
+    throw ConfigError(path + ":1: a campaign file is a map with 'campaign' and 'runs'");
   reject_unknown(path, root, {"campaign", "description", "defaults", "runs"}, "");
 
   Campaign c;
@@ -78,7 +80,8 @@ Campaign load_campaign(const std::string& path, const ConfigTree& base,
   }
   c.description = scalar(path, root, "description");
   c.defaults = root["defaults"] ? root["defaults"] : YAML::Node(YAML::NodeType::Map);
-  if (!c.defaults.IsMap()) throw ConfigError(at(path, c.defaults) + ": defaults: expected a map of key: value");
+  if (!c.defaults.IsMap())
+    throw ConfigError(at(path, c.defaults) + ": defaults: expected a map of key: value");
 
   const YAML::Node runs = root["runs"];
   if (!runs || !runs.IsSequence() || runs.size() == 0) {

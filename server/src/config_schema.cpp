@@ -66,9 +66,7 @@ Field number(std::string key, Range range, std::string description, NumberRef re
   f.apply = [key, range, ref](BenchConfig& c, const ConfigEntry& e) {
     ref(c) = checked_number(e, e.value, key, range);
   };
-  f.show = [ref](const BenchConfig& c) {
-    return format_number(ref(const_cast<BenchConfig&>(c)));
-  };
+  f.show = [ref](const BenchConfig& c) { return format_number(ref(const_cast<BenchConfig&>(c))); };
   f.key = std::move(key);
   return f;
 }
@@ -105,7 +103,8 @@ Field integer(std::string key, long lo, long hi, std::string description,
   f.apply = [key, lo, hi, set](BenchConfig& c, const ConfigEntry& e) {
     long value = 0;
     if (!e.value.IsScalar() || !YAML::convert<long>::decode(e.value, value)) {
-      fail(e, key, "expected an integer, got '" + (e.value.IsScalar() ? e.value.Scalar() : "") + "'");
+      fail(e, key,
+           "expected an integer, got '" + (e.value.IsScalar() ? e.value.Scalar() : "") + "'");
     }
     if (value < lo || value > hi) {
       fail(e, key,
@@ -136,7 +135,9 @@ Field choice(std::string key, std::vector<std::pair<std::string, E>> names, std:
         }
       }
     }
-    fail(e, key, "expected one of " + list + ", got '" + (e.value.IsScalar() ? e.value.Scalar() : "") + "'");
+    fail(
+        e, key,
+        "expected one of " + list + ", got '" + (e.value.IsScalar() ? e.value.Scalar() : "") + "'");
   };
   f.show = [names, ref](const BenchConfig& c) {
     const E current = ref(const_cast<BenchConfig&>(c));
@@ -156,32 +157,42 @@ std::vector<Field> make_fields() {
   // --- vehicle ---------------------------------------------------------------------------
   f.push_back(number("vehicle.mass_kg", positive(1000), "vehicle mass",
                      [](BenchConfig& c) -> double& { return c.vehicle.mass_kg; }));
-  f.push_back(vector3("vehicle.inertia_kg_m2", positive(100), "principal inertia Jxx Jyy Jzz (body x y z)",
-                      [](BenchConfig& c) -> Eigen::Vector3d& { return c.vehicle.inertia_diag_kg_m2; }));
+  f.push_back(
+      vector3("vehicle.inertia_kg_m2", positive(100), "principal inertia Jxx Jyy Jzz (body x y z)",
+              [](BenchConfig& c) -> Eigen::Vector3d& { return c.vehicle.inertia_diag_kg_m2; }));
   f.push_back(number("vehicle.arm_length_m", positive(10), "rotor distance from the centre",
                      [](BenchConfig& c) -> double& { return c.vehicle.arm_length_m; }));
-  f.push_back(number("vehicle.rotor.thrust_coefficient_n_per_rad2_s2", positive(1), "k_f in T = k_f w^2",
-                     [](BenchConfig& c) -> double& { return c.vehicle.rotor.thrust_coefficient_n_per_rad2_s2; }));
-  f.push_back(number("vehicle.rotor.drag_coefficient_nm_per_rad2_s2", positive(1), "k_m in Q = k_m w^2",
-                     [](BenchConfig& c) -> double& { return c.vehicle.rotor.drag_coefficient_nm_per_rad2_s2; }));
-  f.push_back(number("vehicle.rotor.max_speed_rad_s", positive(1e5), "rotor speed at ESC command 8191",
+  f.push_back(number(
+      "vehicle.rotor.thrust_coefficient_n_per_rad2_s2", positive(1), "k_f in T = k_f w^2",
+      [](BenchConfig& c) -> double& { return c.vehicle.rotor.thrust_coefficient_n_per_rad2_s2; }));
+  f.push_back(number(
+      "vehicle.rotor.drag_coefficient_nm_per_rad2_s2", positive(1), "k_m in Q = k_m w^2",
+      [](BenchConfig& c) -> double& { return c.vehicle.rotor.drag_coefficient_nm_per_rad2_s2; }));
+  f.push_back(number("vehicle.rotor.max_speed_rad_s", positive(1e5),
+                     "rotor speed at ESC command 8191",
                      [](BenchConfig& c) -> double& { return c.vehicle.rotor.max_speed_rad_s; }));
-  f.push_back(number("vehicle.rotor.motor_time_constant_s", positive(10), "first-order motor lag",
-                     [](BenchConfig& c) -> double& { return c.vehicle.rotor.motor_time_constant_s; }));
-  f.push_back(number("vehicle.rotor.inertia_kg_m2", non_negative(1), "rotor inertia about its axis (gyroscopic term)",
+  f.push_back(
+      number("vehicle.rotor.motor_time_constant_s", positive(10), "first-order motor lag",
+             [](BenchConfig& c) -> double& { return c.vehicle.rotor.motor_time_constant_s; }));
+  f.push_back(number("vehicle.rotor.inertia_kg_m2", non_negative(1),
+                     "rotor inertia about its axis (gyroscopic term)",
                      [](BenchConfig& c) -> double& { return c.vehicle.rotor.inertia_kg_m2; }));
-  f.push_back(vector3("vehicle.linear_drag_n_per_m_s", non_negative(1000), "linear drag on air-relative velocity, body x y z",
-                      [](BenchConfig& c) -> Eigen::Vector3d& { return c.vehicle.linear_drag_n_per_m_s; }));
+  f.push_back(
+      vector3("vehicle.linear_drag_n_per_m_s", non_negative(1000),
+              "linear drag on air-relative velocity, body x y z",
+              [](BenchConfig& c) -> Eigen::Vector3d& { return c.vehicle.linear_drag_n_per_m_s; }));
   f.push_back(number("vehicle.gravity_m_s2", positive(100), "gravitational acceleration",
                      [](BenchConfig& c) -> double& { return c.vehicle.gravity_m_s2; }));
   for (int i = 0; i < 3; ++i) {
-    f.push_back(number("vehicle.torque_per_unit_nm." + std::string(kAxisNames[i]), positive(1000),
-                       "power-distribution scale a_i2: body torque per unit of the controller's u_i",
-                       [i](BenchConfig& c) -> double& { return c.torque_per_unit_nm[i]; }));
+    f.push_back(
+        number("vehicle.torque_per_unit_nm." + std::string(kAxisNames[i]), positive(1000),
+               "power-distribution scale a_i2: body torque per unit of the controller's u_i",
+               [i](BenchConfig& c) -> double& { return c.torque_per_unit_nm[i]; }));
   }
   // --- controller ------------------------------------------------------------------------
   f.push_back(choice<controller::ControlMode>(
-      "controller.mode", {{"lqr", controller::ControlMode::kLqr}, {"lqr_rc", controller::ControlMode::kLqrRobust}},
+      "controller.mode",
+      {{"lqr", controller::ControlMode::kLqr}, {"lqr_rc", controller::ControlMode::kLqrRobust}},
       "LQR only, or LQR plus the robust compensator (eq. 4-8)",
       [](BenchConfig& c) -> controller::ControlMode& { return c.attitude.mode; }));
   f.push_back(number("controller.rate_hz", closed(50, 2000), "attitude loop rate",
@@ -194,7 +205,8 @@ std::vector<Field> make_fields() {
       "how the compensator and the error integral are discretized",
       [](BenchConfig& c) -> controller::Discretization& { return c.attitude.discretization; }));
   f.push_back(choice<FeedbackMode>(
-      "controller.feedback", {{"estimator", FeedbackMode::kEstimator}, {"true_state", FeedbackMode::kTrueState}},
+      "controller.feedback",
+      {{"estimator", FeedbackMode::kEstimator}, {"true_state", FeedbackMode::kTrueState}},
       "estimator (bench) or true_state (paper reproduction only: perfect state knowledge)",
       [](BenchConfig& c) -> FeedbackMode& { return c.feedback; }));
   for (int i = 0; i < 3; ++i) {
@@ -202,31 +214,41 @@ std::vector<Field> make_fields() {
     f.push_back(number("controller.nominal_effectiveness." + axis, positive(1e4),
                        "aN_i: nominal angular acceleration per unit u_i [rad/s^2]",
                        [i](BenchConfig& c) -> double& { return c.attitude.a_nominal[i]; }));
-    f.push_back(vector3("controller.lqr." + axis + ".q_diag", non_negative(1e12), "diagonal of Q_i (e1, e2, e3)",
-                        [i](BenchConfig& c) -> Eigen::Vector3d& { return c.attitude.lqr[i].q_diag; }));
+    f.push_back(vector3(
+        "controller.lqr." + axis + ".q_diag", non_negative(1e12), "diagonal of Q_i (e1, e2, e3)",
+        [i](BenchConfig& c) -> Eigen::Vector3d& { return c.attitude.lqr[i].q_diag; }));
     f.push_back(number("controller.lqr." + axis + ".pi", positive(1e12), "input weight pi_i",
                        [i](BenchConfig& c) -> double& { return c.attitude.lqr[i].pi; }));
-    f.push_back(number("controller.compensator." + axis + ".f_l_rad_s", positive(1e6), "robust filter fast pole f_l",
+    f.push_back(number("controller.compensator." + axis + ".f_l_rad_s", positive(1e6),
+                       "robust filter fast pole f_l",
                        [i](BenchConfig& c) -> double& { return c.attitude.f_l_rad_s[i]; }));
-    f.push_back(number("controller.compensator." + axis + ".f_s_rad_s", positive(1e6), "robust filter slow pole f_s",
+    f.push_back(number("controller.compensator." + axis + ".f_s_rad_s", positive(1e6),
+                       "robust filter slow pole f_s",
                        [i](BenchConfig& c) -> double& { return c.attitude.f_s_rad_s[i]; }));
   }
-  f.push_back(number("controller.estimator.proportional_gain", non_negative(1e3), "Mahony k_p [1/s]",
+  f.push_back(number("controller.estimator.proportional_gain", non_negative(1e3),
+                     "Mahony k_p [1/s]",
                      [](BenchConfig& c) -> double& { return c.estimator.proportional_gain; }));
-  f.push_back(number("controller.estimator.integral_gain", non_negative(1e3), "Mahony k_i (gyro bias) [1/s^2]",
+  f.push_back(number("controller.estimator.integral_gain", non_negative(1e3),
+                     "Mahony k_i (gyro bias) [1/s^2]",
                      [](BenchConfig& c) -> double& { return c.estimator.integral_gain; }));
-  f.push_back(number("controller.estimator.accel_weight", non_negative(100), "weight of the accelerometer correction",
+  f.push_back(number("controller.estimator.accel_weight", non_negative(100),
+                     "weight of the accelerometer correction",
                      [](BenchConfig& c) -> double& { return c.estimator.accel_weight; }));
-  f.push_back(number("controller.estimator.mag_weight", non_negative(100), "weight of the magnetometer (yaw) correction",
+  f.push_back(number("controller.estimator.mag_weight", non_negative(100),
+                     "weight of the magnetometer (yaw) correction",
                      [](BenchConfig& c) -> double& { return c.estimator.mag_weight; }));
   f.push_back(number("controller.estimator.accel_gate_fraction", non_negative(10),
                      "ignore the accelerometer when | |a| - g | exceeds this fraction of g",
                      [](BenchConfig& c) -> double& { return c.estimator.accel_gate_fraction; }));
-  f.push_back(number("controller.altitude_hold.proportional_gain_1_s2", non_negative(1e3), "altitude k_p",
-                     [](BenchConfig& c) -> double& { return c.altitude_hold.proportional_gain_1_s2; }));
-  f.push_back(number("controller.altitude_hold.derivative_gain_1_s", non_negative(1e3), "altitude k_d",
-                     [](BenchConfig& c) -> double& { return c.altitude_hold.derivative_gain_1_s; }));
-  f.push_back(number("controller.altitude_hold.integral_gain_1_s3", non_negative(1e3), "altitude k_i",
+  f.push_back(
+      number("controller.altitude_hold.proportional_gain_1_s2", non_negative(1e3), "altitude k_p",
+             [](BenchConfig& c) -> double& { return c.altitude_hold.proportional_gain_1_s2; }));
+  f.push_back(
+      number("controller.altitude_hold.derivative_gain_1_s", non_negative(1e3), "altitude k_d",
+             [](BenchConfig& c) -> double& { return c.altitude_hold.derivative_gain_1_s; }));
+  f.push_back(number("controller.altitude_hold.integral_gain_1_s3", non_negative(1e3),
+                     "altitude k_i",
                      [](BenchConfig& c) -> double& { return c.altitude_hold.integral_gain_1_s3; }));
   // --- bench -----------------------------------------------------------------------------
   f.push_back(number("bench.physics_rate_hz", closed(100, 100000), "RK4 step rate of the plant",
@@ -235,21 +257,25 @@ std::vector<Field> make_fields() {
                      [](BenchConfig& c) -> double& { return c.duration_s; }));
   f.push_back(number("bench.settle_time_s", non_negative(86400), "metrics ignore t < settle_time_s",
                      [](BenchConfig& c) -> double& { return c.settle_time_s; }));
-  f.push_back(integer("bench.seed", 0, std::numeric_limits<long>::max(), "seed of every random process of a run",
-                      [](BenchConfig& c, long v) { c.seed = static_cast<std::uint64_t>(v); },
-                      [](const BenchConfig& c) { return static_cast<long>(c.seed); }));
-  f.push_back(choice<StartMode>("bench.start", {{"hover", StartMode::kHover}, {"ground", StartMode::kGround}},
+  f.push_back(integer(
+      "bench.seed", 0, std::numeric_limits<long>::max(), "seed of every random process of a run",
+      [](BenchConfig& c, long v) { c.seed = static_cast<std::uint64_t>(v); },
+      [](const BenchConfig& c) { return static_cast<long>(c.seed); }));
+  f.push_back(choice<StartMode>("bench.start",
+                                {{"hover", StartMode::kHover}, {"ground", StartMode::kGround}},
                                 "start in hover at start_altitude_m, or at rest on the ground",
                                 [](BenchConfig& c) -> StartMode& { return c.start; }));
   f.push_back(number("bench.start_altitude_m", non_negative(1e4), "altitude of a hover start",
                      [](BenchConfig& c) -> double& { return c.start_altitude_m; }));
-  f.push_back(vector3("bench.initial_euler_deg", closed(-80, 80), "initial [pitch, roll, yaw] of a hover start",
+  f.push_back(vector3("bench.initial_euler_deg", closed(-80, 80),
+                      "initial [pitch, roll, yaw] of a hover start",
                       [](BenchConfig& c) -> Eigen::Vector3d& { return c.initial_euler_deg; }));
   f.push_back(number("bench.log_rate_hz", positive(1e5), "rate of the CSV time series",
                      [](BenchConfig& c) -> double& { return c.log_rate_hz; }));
-  f.push_back(integer("bench.actuation_delay_samples", 0, 10, "controller periods between command and actuation",
-                      [](BenchConfig& c, long v) { c.actuation_delay_samples = static_cast<int>(v); },
-                      [](const BenchConfig& c) { return static_cast<long>(c.actuation_delay_samples); }));
+  f.push_back(integer(
+      "bench.actuation_delay_samples", 0, 10, "controller periods between command and actuation",
+      [](BenchConfig& c, long v) { c.actuation_delay_samples = static_cast<int>(v); },
+      [](const BenchConfig& c) { return static_cast<long>(c.actuation_delay_samples); }));
   // --- sensors ---------------------------------------------------------------------------
   f.push_back(number("sensors.imu.rate_hz", positive(1e5), "IMU sample (and estimator) rate",
                      [](BenchConfig& c) -> double& { return c.imu.rate_hz; }));
@@ -263,14 +289,18 @@ std::vector<Field> make_fields() {
     const std::string p = std::string("sensors.imu.") + s.name + ".";
     const std::string u = s.unit;
     const auto m = s.member;
-    f.push_back(number(p + "noise_density_" + u + "_sqrt_hz", non_negative(10), "white noise density",
-                       [m](BenchConfig& c) -> double& { return (c.imu.*m).noise_density_per_sqrt_hz; }));
-    f.push_back(vector3(p + "bias_" + u, closed(-100, 100), "turn-on bias, body x y z",
-                        [m](BenchConfig& c) -> Eigen::Vector3d& { return (c.imu.*m).initial_bias; }));
-    f.push_back(number(p + "bias_random_walk_" + u + "_sqrt_s", non_negative(10), "bias random walk",
-                       [m](BenchConfig& c) -> double& { return (c.imu.*m).bias_random_walk_per_sqrt_s; }));
-    f.push_back(vector3(p + "scale_error", closed(-0.5, 0.5), "scale-factor error (fraction), body x y z",
-                        [m](BenchConfig& c) -> Eigen::Vector3d& { return (c.imu.*m).scale_error; }));
+    f.push_back(
+        number(p + "noise_density_" + u + "_sqrt_hz", non_negative(10), "white noise density",
+               [m](BenchConfig& c) -> double& { return (c.imu.*m).noise_density_per_sqrt_hz; }));
+    f.push_back(
+        vector3(p + "bias_" + u, closed(-100, 100), "turn-on bias, body x y z",
+                [m](BenchConfig& c) -> Eigen::Vector3d& { return (c.imu.*m).initial_bias; }));
+    f.push_back(
+        number(p + "bias_random_walk_" + u + "_sqrt_s", non_negative(10), "bias random walk",
+               [m](BenchConfig& c) -> double& { return (c.imu.*m).bias_random_walk_per_sqrt_s; }));
+    f.push_back(
+        vector3(p + "scale_error", closed(-0.5, 0.5), "scale-factor error (fraction), body x y z",
+                [m](BenchConfig& c) -> Eigen::Vector3d& { return (c.imu.*m).scale_error; }));
     f.push_back(number(p + "full_scale_" + u, positive(1e6), "saturation, +/-",
                        [m](BenchConfig& c) -> double& { return (c.imu.*m).full_scale; }));
     f.push_back(number(p + "lsb_" + u, non_negative(10), "quantization step (0: none)",
@@ -287,41 +317,51 @@ std::vector<Field> make_fields() {
   // --- disturbances, perturbations, references ---------------------------------------------
   for (int i = 0; i < 3; ++i) {
     const std::string axis(kAxisNames[i]);
-    f.push_back(number("disturbance.sine." + axis + ".amplitude_rad_s2", closed(-1e4, 1e4),
-                       "w_i = amplitude sin(frequency t + phase), angular acceleration",
-                       [i](BenchConfig& c) -> double& { return c.disturbance.sine_amplitude_rad_s2[i]; }));
-    f.push_back(number("disturbance.sine." + axis + ".frequency_rad_s", non_negative(1e4), "",
-                       [i](BenchConfig& c) -> double& { return c.disturbance.sine_frequency_rad_s[i]; }));
+    f.push_back(
+        number("disturbance.sine." + axis + ".amplitude_rad_s2", closed(-1e4, 1e4),
+               "w_i = amplitude sin(frequency t + phase), angular acceleration",
+               [i](BenchConfig& c) -> double& { return c.disturbance.sine_amplitude_rad_s2[i]; }));
+    f.push_back(
+        number("disturbance.sine." + axis + ".frequency_rad_s", non_negative(1e4), "",
+               [i](BenchConfig& c) -> double& { return c.disturbance.sine_frequency_rad_s[i]; }));
     f.push_back(number("disturbance.sine." + axis + ".phase_rad", closed(-10, 10), "",
                        [i](BenchConfig& c) -> double& { return c.disturbance.sine_phase_rad[i]; }));
-    f.push_back(number("disturbance.step." + axis + ".magnitude_rad_s2", closed(-1e4, 1e4),
-                       "step of angular acceleration from time_s on",
-                       [i](BenchConfig& c) -> double& { return c.disturbance.step_magnitude_rad_s2[i]; }));
+    f.push_back(
+        number("disturbance.step." + axis + ".magnitude_rad_s2", closed(-1e4, 1e4),
+               "step of angular acceleration from time_s on",
+               [i](BenchConfig& c) -> double& { return c.disturbance.step_magnitude_rad_s2[i]; }));
     f.push_back(number("disturbance.step." + axis + ".time_s", non_negative(86400), "",
                        [i](BenchConfig& c) -> double& { return c.disturbance.step_time_s[i]; }));
   }
-  f.push_back(vector3("disturbance.wind.mean_ned_m_s", closed(-100, 100), "mean wind, north east down",
-                      [](BenchConfig& c) -> Eigen::Vector3d& { return c.disturbance.wind_mean_ned_m_s; }));
-  f.push_back(number("disturbance.wind.gust_std_m_s", non_negative(100), "gust standard deviation per axis",
+  f.push_back(
+      vector3("disturbance.wind.mean_ned_m_s", closed(-100, 100), "mean wind, north east down",
+              [](BenchConfig& c) -> Eigen::Vector3d& { return c.disturbance.wind_mean_ned_m_s; }));
+  f.push_back(number("disturbance.wind.gust_std_m_s", non_negative(100),
+                     "gust standard deviation per axis",
                      [](BenchConfig& c) -> double& { return c.disturbance.gust_std_m_s; }));
-  f.push_back(number("disturbance.wind.gust_time_constant_s", positive(1e4), "gust correlation time",
+  f.push_back(number("disturbance.wind.gust_time_constant_s", positive(1e4),
+                     "gust correlation time",
                      [](BenchConfig& c) -> double& { return c.disturbance.gust_time_constant_s; }));
   for (int i = 0; i < 3; ++i) {
-    f.push_back(number("perturbation.effectiveness_delta." + std::string(kAxisNames[i]), open(-1, 1),
-                       "a_i = aN_i (1 + delta_i): rotor torque on this axis scaled by 1 + delta",
-                       [i](BenchConfig& c) -> double& { return c.perturbation.effectiveness_delta[i]; }));
+    f.push_back(
+        number("perturbation.effectiveness_delta." + std::string(kAxisNames[i]), open(-1, 1),
+               "a_i = aN_i (1 + delta_i): rotor torque on this axis scaled by 1 + delta",
+               [i](BenchConfig& c) -> double& { return c.perturbation.effectiveness_delta[i]; }));
   }
   f.push_back(number("perturbation.inertia_scale", positive(100), "true inertia / nominal",
                      [](BenchConfig& c) -> double& { return c.perturbation.inertia_scale; }));
   f.push_back(number("perturbation.mass_scale", positive(100), "true mass / nominal",
                      [](BenchConfig& c) -> double& { return c.perturbation.mass_scale; }));
-  f.push_back(number("perturbation.thrust_coefficient_scale", positive(100), "true k_f / nominal",
-                     [](BenchConfig& c) -> double& { return c.perturbation.thrust_coefficient_scale; }));
-  f.push_back(number("perturbation.drag_coefficient_scale", positive(100), "true k_m / nominal",
-                     [](BenchConfig& c) -> double& { return c.perturbation.drag_coefficient_scale; }));
+  f.push_back(
+      number("perturbation.thrust_coefficient_scale", positive(100), "true k_f / nominal",
+             [](BenchConfig& c) -> double& { return c.perturbation.thrust_coefficient_scale; }));
+  f.push_back(
+      number("perturbation.drag_coefficient_scale", positive(100), "true k_m / nominal",
+             [](BenchConfig& c) -> double& { return c.perturbation.drag_coefficient_scale; }));
   for (int i = 0; i < 3; ++i) {
     const std::string p = "reference." + std::string(kAxisNames[i]) + ".";
-    f.push_back(number(p + "offset_deg", closed(-180, 180), "r = offset + step + amplitude sin(frequency t + phase)",
+    f.push_back(number(p + "offset_deg", closed(-180, 180),
+                       "r = offset + step + amplitude sin(frequency t + phase)",
                        [i](BenchConfig& c) -> double& { return c.reference[i].offset_deg; }));
     f.push_back(number(p + "amplitude_deg", closed(-90, 90), "",
                        [i](BenchConfig& c) -> double& { return c.reference[i].amplitude_deg; }));

@@ -19,8 +19,8 @@ void ConfigTree::merge_file(const std::string& path) {
   try {
     root = YAML::Load(text.str());
   } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
-                      e.msg);
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) +
+                      ": YAML syntax error: " + e.msg);
   }
   if (root.IsNull()) return;  // an empty file changes nothing
   if (!root.IsMap()) throw ConfigError(path + ":1: the top level must be a map of sections");
@@ -43,7 +43,8 @@ void ConfigTree::merge_leaves(const YAML::Node& node, const std::string& prefix,
     if (!item.first.IsScalar()) {
       throw ConfigError(file + ":" + std::to_string(line) + ": keys must be plain names");
     }
-    const std::string key = prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar();
+    const std::string key =
+        prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar();
     if (!seen.insert(item.first.Scalar()).second) {
       throw ConfigError(file + ":" + std::to_string(line) + ": " + key + ": appears twice");
     }
@@ -60,7 +61,8 @@ void ConfigTree::merge_leaves(const YAML::Node& node, const std::string& prefix,
 void ConfigTree::apply_assignment(const std::string& assignment, const std::string& origin) {
   const auto equals = assignment.find('=');
   if (equals == std::string::npos || equals == 0) {
-    throw ConfigError(origin + " " + assignment + ": expected key=value, e.g. controller.rate_hz=500");
+    throw ConfigError(origin + " " + assignment +
+                      ": expected key=value, e.g. controller.rate_hz=500");
   }
   const std::string key = assignment.substr(0, equals);
   const std::string text = assignment.substr(equals + 1);

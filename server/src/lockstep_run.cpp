@@ -31,8 +31,8 @@ class InProcessFlightController final : public plant::FlightControllerPort {
         result_(result),
         keep_log_(keep_log),
         controller_divider_(divider(config.physics_rate_hz, config.attitude.rate_hz)),
-        log_divider_(std::max<std::uint64_t>(
-            controller_divider_, divider(config.physics_rate_hz, config.log_rate_hz))),
+        log_divider_(std::max<std::uint64_t>(controller_divider_,
+                                             divider(config.physics_rate_hz, config.log_rate_hz))),
         imu_period_s_(1.0 / config.imu.rate_hz),
         controller_period_s_(1.0 / config.attitude.rate_hz) {}
 
@@ -180,7 +180,8 @@ RunResult run_lockstep(const BenchConfig& config, bool keep_log) {
   const controller::FlightControlStack stack(flight_control_config(config));
 
   RunResult result;
-  const auto ticks = static_cast<std::uint64_t>(std::llround(config.duration_s * config.physics_rate_hz));
+  const auto ticks =
+      static_cast<std::uint64_t>(std::llround(config.duration_s * config.physics_rate_hz));
   if (keep_log) {
     result.log.reserve(static_cast<std::size_t>(config.duration_s * config.log_rate_hz) + 2);
   }
@@ -191,8 +192,8 @@ RunResult run_lockstep(const BenchConfig& config, bool keep_log) {
   if (config.start == StartMode::kHover) state.actuators.esc_command.fill(hover_command);
 
   const auto started = std::chrono::steady_clock::now();
-  const std::uint64_t ran =
-      loop.run_ticks(state, port, ticks, [&port](const plant::LockstepState&) { return port.diverged(); });
+  const std::uint64_t ran = loop.run_ticks(
+      state, port, ticks, [&port](const plant::LockstepState&) { return port.diverged(); });
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 

@@ -20,7 +20,7 @@ std::ofstream open_for_writing(const std::string& path) {
 void write_timeseries_csv(const std::string& path, const std::vector<LogRow>& log) {
   std::ofstream out = open_for_writing(path);
   out << "time_s";
-  const char* groups[] = {"ref_%s_deg", "%s_deg", "est_%s_deg", "e1_%s_deg",
+  const char* groups[] = {"ref_%s_deg", "%s_deg",  "est_%s_deg", "e1_%s_deg",
                           "u_%s",       "u_no_%s", "u_rc_%s",    "u_applied_%s"};
   for (const char* pattern : groups) {
     for (const auto axis : controller::kAxisNames) {
@@ -86,7 +86,8 @@ nlohmann::json run_summary_json(const RunRecord& record) {
       {"diverged", m.diverged},
       {"diverged_at_s", m.diverged_at_s},
       {"saturation_time_s", m.saturation_time_s},
-      {"saturation_fraction", sim_s > c.settle_time_s ? m.saturation_time_s / (sim_s - c.settle_time_s) : 0.0},
+      {"saturation_fraction",
+       sim_s > c.settle_time_s ? m.saturation_time_s / (sim_s - c.settle_time_s) : 0.0},
       {"collective_trim_time_s", m.collective_trim_time_s},
       {"max_abs_altitude_error_m", m.max_abs_altitude_error_m},
       {"axes", axes},

@@ -43,15 +43,19 @@ int main(int argc, char** argv) {
     const double factor = result.metrics.simulated_time_s / result.wall_time_s;
     wall_factors.push_back(factor);
     cpu_factors.push_back(result.metrics.simulated_time_s / cpu_s);
-    std::printf("repetition %d: %.1f simulated s in %.3f wall s = %.0fx real time (%.0f ns per 1 kHz tick; CPU %.0fx)%s\n",
-                r + 1, result.metrics.simulated_time_s, result.wall_time_s, factor,
-                1e9 * result.wall_time_s / static_cast<double>(result.metrics.physics_steps),
-                cpu_factors.back(), result.metrics.diverged ? " DIVERGED" : "");
+    std::printf(
+        "repetition %d: %.1f simulated s in %.3f wall s = %.0fx real time (%.0f ns per 1 kHz tick; "
+        "CPU %.0fx)%s\n",
+        r + 1, result.metrics.simulated_time_s, result.wall_time_s, factor,
+        1e9 * result.wall_time_s / static_cast<double>(result.metrics.physics_steps),
+        cpu_factors.back(), result.metrics.diverged ? " DIVERGED" : "");
   }
   std::sort(wall_factors.begin(), wall_factors.end());
   std::sort(cpu_factors.begin(), cpu_factors.end());
-  std::printf("lockstep 1 kHz physics + 1 kHz controller + estimator: best %.0fx, median %.0fx real time (wall); best %.0fx, median %.0fx per CPU second\n",
-              wall_factors.back(), wall_factors[wall_factors.size() / 2], cpu_factors.back(),
-              cpu_factors[cpu_factors.size() / 2]);
+  std::printf(
+      "lockstep 1 kHz physics + 1 kHz controller + estimator: best %.0fx, median %.0fx real time "
+      "(wall); best %.0fx, median %.0fx per CPU second\n",
+      wall_factors.back(), wall_factors[wall_factors.size() / 2], cpu_factors.back(),
+      cpu_factors[cpu_factors.size() / 2]);
   return 0;
 }

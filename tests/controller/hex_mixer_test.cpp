@@ -84,7 +84,8 @@ TEST(HexMixer, RollPitchBeyondAuthorityIsScaledKeepingDirection) {
   EXPECT_LT(out.roll_pitch_scale, 1.0);
   // Direction kept: the applied pitch/roll torques are in the demanded ratio.
   const Eigen::Vector3d t = out.u_applied.cwiseProduct(default_geometry().torque_per_unit_nm);
-  const Eigen::Vector3d d = Eigen::Vector3d(300.0, 300.0, 0.0).cwiseProduct(default_geometry().torque_per_unit_nm);
+  const Eigen::Vector3d d =
+      Eigen::Vector3d(300.0, 300.0, 0.0).cwiseProduct(default_geometry().torque_per_unit_nm);
   EXPECT_NEAR(t[0] / t[1], d[0] / d[1], 0.02 * d[0] / d[1]);
 }
 

@@ -69,7 +69,8 @@ TEST(MahonyEstimator, IgnoresTheAccelerometerOutsideTheGate) {
   EstimatorState s;
   s.initialized = true;
   // Free fall: the accelerometer reads ~0 and must not pull the attitude anywhere.
-  for (int k = 0; k < 1000; ++k) est.update(s, Eigen::Vector3d::Zero(), {0.3, 0.0, -0.1}, nullptr, 1e-3);
+  for (int k = 0; k < 1000; ++k)
+    est.update(s, Eigen::Vector3d::Zero(), {0.3, 0.0, -0.1}, nullptr, 1e-3);
   EXPECT_LT(s.q_world_from_body.angularDistance(Eigen::Quaterniond::Identity()), 1e-12);
 }
 

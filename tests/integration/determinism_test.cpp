@@ -13,14 +13,16 @@ bool same_bits(const LogRow& a, const LogRow& b) {
   // LogRow is plain data without padding between its doubles/ints that matters for equality of
   // the fields we compare one by one.
   auto eq = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof x) == 0; };
-  return eq(a.time_s, b.time_s) && eq(a.reference_deg, b.reference_deg) && eq(a.angle_deg, b.angle_deg) &&
-         eq(a.estimated_angle_deg, b.estimated_angle_deg) && eq(a.u, b.u) && eq(a.u_no, b.u_no) &&
-         eq(a.u_rc, b.u_rc) && eq(a.u_applied, b.u_applied) && a.esc_command == b.esc_command &&
-         eq(a.altitude_m, b.altitude_m) && eq(a.thrust_n, b.thrust_n);
+  return eq(a.time_s, b.time_s) && eq(a.reference_deg, b.reference_deg) &&
+         eq(a.angle_deg, b.angle_deg) && eq(a.estimated_angle_deg, b.estimated_angle_deg) &&
+         eq(a.u, b.u) && eq(a.u_no, b.u_no) && eq(a.u_rc, b.u_rc) && eq(a.u_applied, b.u_applied) &&
+         a.esc_command == b.esc_command && eq(a.altitude_m, b.altitude_m) &&
+         eq(a.thrust_n, b.thrust_n);
 }
 
 TEST(Determinism, SameSeedGivesTheSameRunBitForBit) {
-  const BenchConfig config = testing::paper_run_config("e_hover_experiment", {"bench.duration_s=8"});
+  const BenchConfig config =
+      testing::paper_run_config("e_hover_experiment", {"bench.duration_s=8"});
   const RunResult first = run_lockstep(config, true);
   const RunResult second = run_lockstep(config, true);
   ASSERT_EQ(first.log.size(), second.log.size());
@@ -29,7 +31,8 @@ TEST(Determinism, SameSeedGivesTheSameRunBitForBit) {
     ASSERT_TRUE(same_bits(first.log[i], second.log[i])) << "row " << i;
   }
   for (int axis = 0; axis < 3; ++axis) {
-    EXPECT_EQ(std::memcmp(&first.metrics.axes[axis], &second.metrics.axes[axis], sizeof(AxisMetrics)), 0);
+    EXPECT_EQ(
+        std::memcmp(&first.metrics.axes[axis], &second.metrics.axes[axis], sizeof(AxisMetrics)), 0);
   }
 }
 

@@ -25,7 +25,8 @@ inline BenchConfig paper_run_config(const std::string& run_name,
 inline std::vector<std::string> paper_run_names() {
   const ConfigTree base = load_config_dir(kConfigDir);
   std::vector<std::string> names;
-  for (const CampaignRun& run : load_campaign(kPaperCampaign, base, {}).runs) names.push_back(run.name);
+  for (const CampaignRun& run : load_campaign(kPaperCampaign, base, {}).runs)
+    names.push_back(run.name);
   return names;
 }
 

@@ -38,15 +38,18 @@ TEST_P(StepHalving, PaperMetricsChangeUnderOnePercent) {
   ASSERT_EQ(coarse.diverged, fine.diverged);
   for (int axis = 0; axis < 3; ++axis) {
     const std::string name = GetParam() + " " + std::string(controller::kAxisNames[axis]);
-    expect_within_one_percent(coarse.axes[axis].max_abs_error_deg, fine.axes[axis].max_abs_error_deg,
-                              name + " max |e1|", kResolutionDeg);
+    expect_within_one_percent(coarse.axes[axis].max_abs_error_deg,
+                              fine.axes[axis].max_abs_error_deg, name + " max |e1|",
+                              kResolutionDeg);
     expect_within_one_percent(coarse.axes[axis].rms_error_deg, fine.axes[axis].rms_error_deg,
                               name + " rms e1");
-    expect_within_one_percent(coarse.axes[axis].max_abs_u, fine.axes[axis].max_abs_u, name + " max |u|");
+    expect_within_one_percent(coarse.axes[axis].max_abs_u, fine.axes[axis].max_abs_u,
+                              name + " max |u|");
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperCampaign, StepHalving, ::testing::ValuesIn(testing::paper_run_names()),
+INSTANTIATE_TEST_SUITE_P(PaperCampaign, StepHalving,
+                         ::testing::ValuesIn(testing::paper_run_names()),
                          [](const auto& info) { return info.param; });
 
 }  // namespace

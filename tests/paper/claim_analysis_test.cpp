@@ -45,8 +45,9 @@ TEST(ClaimAnalysis, LinearModelMeetsFiveTimesOnlyForPositiveDelta) {
   for (int axis = 0; axis < 3; ++axis) {
     const double plus = improvement_at(axis, +0.8, 10.0);
     const double minus = improvement_at(axis, -0.8, 10.0);
-    std::printf("linear model, %s at 10 rad/s: improvement %.2fx (delta +0.8), %.2fx (delta -0.8)\n",
-                std::string(controller::kAxisNames[axis]).c_str(), plus, minus);
+    std::printf(
+        "linear model, %s at 10 rad/s: improvement %.2fx (delta +0.8), %.2fx (delta -0.8)\n",
+        std::string(controller::kAxisNames[axis]).c_str(), plus, minus);
     EXPECT_GT(plus, 5.0);
     EXPECT_LT(minus, 5.0);
   }
@@ -62,8 +63,9 @@ TEST(ClaimAnalysis, YawAuthorityAtMinusEightyPercentIsFarBelowThePapersDisturban
   const double nominal_yaw_accel = config.attitude.a_nominal[controller::kYaw] * out.u_applied[2];
   const double at_minus = 0.2 * nominal_yaw_accel;
   const double w_psi_amplitude = config.disturbance.sine_amplitude_rad_s2[controller::kYaw];
-  std::printf("yaw authority: %.2f rad/s^2 nominal, %.2f at delta -0.8, %.2f at +0.8; w_psi = %.0f\n",
-              nominal_yaw_accel, at_minus, 1.8 * nominal_yaw_accel, w_psi_amplitude);
+  std::printf(
+      "yaw authority: %.2f rad/s^2 nominal, %.2f at delta -0.8, %.2f at +0.8; w_psi = %.0f\n",
+      nominal_yaw_accel, at_minus, 1.8 * nominal_yaw_accel, w_psi_amplitude);
   EXPECT_EQ(w_psi_amplitude, 20.0);
   EXPECT_LT(5.0 * at_minus, w_psi_amplitude);
 }

@@ -23,7 +23,8 @@ namespace {
 const nlohmann::json& summary() {
   static const nlohmann::json parsed = [] {
     const char* env = std::getenv("HILBENCH_PAPER_SUMMARY");
-    const std::string path = env != nullptr ? env : HILBENCH_BINARY_DIR "/paper_campaign/summary.json";
+    const std::string path =
+        env != nullptr ? env : HILBENCH_BINARY_DIR "/paper_campaign/summary.json";
     std::ifstream in(path);
     if (!in) throw std::runtime_error(path + ": missing; run the paper.campaign CTest fixture");
     return nlohmann::json::parse(in);
@@ -57,8 +58,8 @@ TEST_P(CompensatorVersusLqr, MaxErrorAtLeastFiveTimesSmaller) {
   const double robust = max_error_deg("d_rc_large_delta_" + c.sign, c.axis);
   ASSERT_FALSE(run("d_rc_large_delta_" + c.sign).at("diverged").get<bool>() && robust == 0.0);
   const double ratio = lqr / robust;
-  std::printf("d vs b, %s, delta %s0.8: LQR %.4f deg, LQR+RC %.4f deg, ratio %.2f\n", c.axis.c_str(),
-              c.sign == "plus" ? "+" : "-", lqr, robust, ratio);
+  std::printf("d vs b, %s, delta %s0.8: LQR %.4f deg, LQR+RC %.4f deg, ratio %.2f\n",
+              c.axis.c_str(), c.sign == "plus" ? "+" : "-", lqr, robust, ratio);
   if (ratio < 5.0) {
     std::printf("CLAIM NOT MET: d vs b %s delta %s0.8: ratio %.2f < 5\n", c.axis.c_str(),
                 c.sign == "plus" ? "+" : "-", ratio);

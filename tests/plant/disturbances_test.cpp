@@ -110,9 +110,13 @@ TEST(DisturbanceSampling, StepSamplesMatchDirectEvaluation) {
   for (int n = 0; n < 5000; ++n) {
     const double t = n * dt;
     const DisturbanceOverStep s = model.sample_step(state, t, dt);
-    worst = std::max(worst, (s.start_rad_s2 - model.angular_acceleration_rad_s2(t)).cwiseAbs().maxCoeff());
-    worst = std::max(worst, (s.mid_rad_s2 - model.angular_acceleration_rad_s2(t + 0.5 * dt)).cwiseAbs().maxCoeff());
-    worst = std::max(worst, (s.end_rad_s2 - model.angular_acceleration_rad_s2(t + dt)).cwiseAbs().maxCoeff());
+    worst = std::max(worst,
+                     (s.start_rad_s2 - model.angular_acceleration_rad_s2(t)).cwiseAbs().maxCoeff());
+    worst = std::max(
+        worst,
+        (s.mid_rad_s2 - model.angular_acceleration_rad_s2(t + 0.5 * dt)).cwiseAbs().maxCoeff());
+    worst = std::max(
+        worst, (s.end_rad_s2 - model.angular_acceleration_rad_s2(t + dt)).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, 1e-11);
 }

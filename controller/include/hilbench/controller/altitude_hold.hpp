@@ -14,7 +14,7 @@
 namespace hilbench::controller {
 
 struct AltitudeHoldParams {
-  double mass_kg = 2.0;                 ///< nominal mass the controller believes
+  double mass_kg = 2.0;  ///< nominal mass the controller believes
   double gravity_m_s2 = 9.80665;
   double proportional_gain_1_s2 = 4.0;  ///< k_p [1/s^2]
   double derivative_gain_1_s = 4.0;     ///< k_d [1/s]

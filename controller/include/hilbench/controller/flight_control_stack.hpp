@@ -53,8 +53,8 @@ struct FlightControlOutput {
   AttitudeMeasurement measurement;  ///< what the attitude controller was fed
   AttitudeCommand command;          ///< computed this tick
   double thrust_demand_n = 0.0;
-  MixerOutput mixed;                ///< mixer output of this tick's command
-  MixerOutput applied;              ///< what goes to the ESCs now (delayed when d > 0)
+  MixerOutput mixed;    ///< mixer output of this tick's command
+  MixerOutput applied;  ///< what goes to the ESCs now (delayed when d > 0)
 };
 
 class FlightControlStack {

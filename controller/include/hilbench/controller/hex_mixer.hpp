@@ -28,7 +28,7 @@ inline constexpr int kMixerRotorCount = 6;
 
 struct MixerGeometry {
   std::array<Eigen::Vector2d, kMixerRotorCount> rotor_xy_m{};  ///< body x, y of each rotor
-  std::array<int, kMixerRotorCount> yaw_sign{};                 ///< +1: drag torque +k_m w^2 on z
+  std::array<int, kMixerRotorCount> yaw_sign{};                ///< +1: drag torque +k_m w^2 on z
   double thrust_coefficient_n_per_rad2_s2 = 1.2e-5;
   double drag_coefficient_nm_per_rad2_s2 = 1.92e-7;
   double max_speed_rad_s = 816.5;
@@ -46,7 +46,7 @@ enum MixerSaturation : std::uint32_t {
 
 struct MixerOutput {
   std::array<int, kMixerRotorCount> esc_command{};
-  std::array<double, kMixerRotorCount> thrust_n{};  ///< steady thrust of the quantized commands
+  std::array<double, kMixerRotorCount> thrust_n{};      ///< steady thrust of the quantized commands
   Eigen::Vector3d u_applied = Eigen::Vector3d::Zero();  ///< paper order, normalized
   double thrust_applied_n = 0.0;
   std::uint32_t saturation = 0;  ///< MixerSaturation bits

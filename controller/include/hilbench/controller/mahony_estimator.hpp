@@ -23,13 +23,13 @@
 namespace hilbench::controller {
 
 struct MahonyParams {
-  double proportional_gain = 1.0;    ///< k_p [1/s]
-  double integral_gain = 0.05;       ///< k_i [1/s^2]
-  double accel_weight = 1.0;         ///< k_acc
-  double mag_weight = 0.1;           ///< k_mag, 0 disables the magnetometer
+  double proportional_gain = 1.0;  ///< k_p [1/s]
+  double integral_gain = 0.05;     ///< k_i [1/s^2]
+  double accel_weight = 1.0;       ///< k_acc
+  double mag_weight = 0.1;         ///< k_mag, 0 disables the magnetometer
   double accel_gate_fraction = 0.15;
   double gravity_m_s2 = 9.80665;
-  double max_bias_rad_s = 0.1;       ///< the bias estimate is clamped to +/- this
+  double max_bias_rad_s = 0.1;  ///< the bias estimate is clamped to +/- this
   /// For the first startup_time_s after initialization k_p and k_mag are multiplied by
   /// startup_gain_multiplier, so that the one-sample initial attitude (noisy) converges within
   /// a fraction of a second, as autopilots do at boot.

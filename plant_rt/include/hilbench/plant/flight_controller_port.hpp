@@ -20,7 +20,8 @@ class FlightControllerPort {
   /// Start of a physics step at time_s, after that instant's sensor samples: the port may
   /// update the commands the plant integrates over the coming step. `truth` is offered for
   /// logging and for the paper-reproduction "true state" feedback mode only.
-  virtual void on_physics_tick(double time_s, const PlantState& truth, ActuatorInput& actuators) = 0;
+  virtual void on_physics_tick(double time_s, const PlantState& truth,
+                               ActuatorInput& actuators) = 0;
 };
 
 }  // namespace hilbench::plant

@@ -13,7 +13,7 @@ struct RandomState {
 
 RandomState seed_random(std::uint64_t seed);
 std::uint64_t next_u64(RandomState& state);
-double uniform01(RandomState& state);       ///< in [0, 1)
+double uniform01(RandomState& state);        ///< in [0, 1)
 double standard_normal(RandomState& state);  ///< N(0, 1)
 
 }  // namespace hilbench::plant

@@ -21,7 +21,8 @@ struct VehicleParams {
   Eigen::Vector3d inertia_diag_kg_m2{0.0220, 0.0240, 0.0420};  ///< body x y z
   double arm_length_m = 0.25;
   RotorParams rotor{};
-  Eigen::Vector3d linear_drag_n_per_m_s{0.25, 0.25, 0.35};  ///< body x y z, on air-relative velocity
+  Eigen::Vector3d linear_drag_n_per_m_s{0.25, 0.25,
+                                        0.35};  ///< body x y z, on air-relative velocity
   double gravity_m_s2 = 9.80665;
 };
 

@@ -21,7 +21,7 @@ struct AxisMetrics {
 
 struct RunMetrics {
   std::array<AxisMetrics, 3> axes{};
-  double saturation_time_s = 0.0;    ///< any mixer saturation, whole run after settling
+  double saturation_time_s = 0.0;  ///< any mixer saturation, whole run after settling
   double collective_trim_time_s = 0.0;
   double max_abs_altitude_error_m = 0.0;
   double simulated_time_s = 0.0;
