@@ -1,8 +1,6 @@
 #include "hilbench/server/campaign.hpp"
 
-#include <fstream>
 #include <set>
-#include <sstream>
 
 namespace hilbench::server {
 namespace {
@@ -56,17 +54,7 @@ void reject_unknown(const std::string& file, const YAML::Node& map,
 
 Campaign load_campaign(const std::string& path, const ConfigTree& base,
                        const std::vector<std::string>& cli_assignments) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the campaign file for reading");
-  std::stringstream text;
-  text << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) +
-                      ": YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = load_yaml_file(path, "campaign file");
   if (!root.IsMap())
     throw ConfigError(path + ":1: a campaign file is a map with 'campaign' and 'runs'");
   reject_unknown(path, root, {"campaign", "description", "defaults", "runs"}, "");

@@ -10,18 +10,21 @@ std::string ConfigSource::describe() const {
   return line > 0 ? file + ":" + std::to_string(line) : file;
 }
 
-void ConfigTree::merge_file(const std::string& path) {
+YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
   std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the file for reading");
+  if (!in) throw ConfigError(path + ": cannot open the " + what + " for reading");
   std::stringstream text;
   text << in.rdbuf();
-  YAML::Node root;
   try {
-    root = YAML::Load(text.str());
+    return YAML::Load(text.str());
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) +
                       ": YAML syntax error: " + e.msg);
   }
+}
+
+void ConfigTree::merge_file(const std::string& path) {
+  const YAML::Node root = load_yaml_file(path, "file");
   if (root.IsNull()) return;  // an empty file changes nothing
   if (!root.IsMap()) throw ConfigError(path + ":1: the top level must be a map of sections");
   merge_leaves(root, "", path);

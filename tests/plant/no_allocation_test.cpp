@@ -3,58 +3,19 @@
 // counting versions; only the count taken around the hot-path loop is asserted.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstddef>
-#include <cstdlib>
-#include <new>
-
+#include "common/counting_allocator.hpp"
 #include "hilbench/plant/disturbances.hpp"
 #include "hilbench/plant/hexarotor_plant.hpp"
 #include "hilbench/plant/imu_model.hpp"
-
-namespace {
-
-std::atomic<long> g_allocations{0};
-
-void* counted_alloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-
-void* counted_aligned_alloc(std::size_t size, std::align_val_t alignment) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const auto align = static_cast<std::size_t>(alignment);
-  const std::size_t rounded = (size + align - 1) / align * align;
-  if (void* p = std::aligned_alloc(align, rounded == 0 ? align : rounded)) return p;
-  throw std::bad_alloc();
-}
-
-}  // namespace
-
-void* operator new(std::size_t size) { return counted_alloc(size); }
-void* operator new[](std::size_t size) { return counted_alloc(size); }
-void* operator new(std::size_t size, std::align_val_t a) { return counted_aligned_alloc(size, a); }
-void* operator new[](std::size_t size, std::align_val_t a) {
-  return counted_aligned_alloc(size, a);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace hilbench::plant {
 namespace {
 
 TEST(NoAllocation, CounterSeesAllocations) {
-  const long before = g_allocations.load();
+  const long before = hilbench::testing::allocation_count();
   int* volatile p = new int(3);  // volatile: the compiler may not elide the new/delete pair
   delete p;
-  EXPECT_EQ(g_allocations.load() - before, 1);
+  EXPECT_EQ(hilbench::testing::allocation_count() - before, 1);
 }
 
 TEST(NoAllocation, PlantStepImuAndDisturbancesDoNotAllocate) {
@@ -81,7 +42,7 @@ TEST(NoAllocation, PlantStepImuAndDisturbancesDoNotAllocate) {
   ExternalInput external;
   double checksum = 0.0;
 
-  const long before = g_allocations.load();
+  const long before = hilbench::testing::allocation_count();
   for (int i = 0; i < 1000; ++i) {
     external.disturbance_rad_s2 = disturbances.angular_acceleration_rad_s2(state.time_s);
     external.wind_ned_m_s = disturbances.advance_wind(disturbance_state, 0.001);
@@ -92,7 +53,7 @@ TEST(NoAllocation, PlantStepImuAndDisturbancesDoNotAllocate) {
     checksum +=
         sample.gyro_rad_s.sum() + mag.sample_gauss(mag_state, state.q_world_from_body).sum();
   }
-  const long allocations = g_allocations.load() - before;
+  const long allocations = hilbench::testing::allocation_count() - before;
   EXPECT_EQ(allocations, 0);
   EXPECT_TRUE(std::isfinite(checksum));
 }

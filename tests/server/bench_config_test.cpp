@@ -15,36 +15,15 @@
 #include <string>
 #include <vector>
 
+#include "server_test_support.hpp"
+
 namespace hilbench::server {
 namespace {
 
-namespace fs = std::filesystem;
+using namespace hilbench::server::testing;
 
-const std::string kConfigDir = HILBENCH_SOURCE_DIR "/config";
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-class BenchConfigTest : public ::testing::Test {
+class BenchConfigTest : public TempDirTest {
  protected:
-  void SetUp() override {
-    static std::atomic<int> counter{0};
-    std::random_device rd;
-    dir_ =
-        fs::temp_directory_path() / ("hilbench_bench_config_test_" + std::to_string(::getpid()) +
-                                     "_" + std::to_string(counter++) + "_" + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << text;
-    return path.string();
-  }
   // The message of the ConfigError build_bench_config throws for the shipped configuration
   // with `yaml` merged on top (from a file "override.yaml"); empty when it does not throw.
   std::string error_with_file(const std::string& yaml) {
@@ -73,7 +52,6 @@ class BenchConfigTest : public ::testing::Test {
         << "expected " << path_ << ":" << line << ": " << key << " in: " << message;
     EXPECT_TRUE(contains(message, what)) << "expected '" << what << "' in: " << message;
   }
-  fs::path dir_;
   std::string path_;
 };
 

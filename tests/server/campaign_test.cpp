@@ -12,29 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "server_test_support.hpp"
+
 namespace hilbench::server {
 namespace {
 
-namespace fs = std::filesystem;
-
-const std::string kConfigDir = HILBENCH_SOURCE_DIR "/config";
-const std::string kPaperCampaign = HILBENCH_SOURCE_DIR "/config/campaigns/paper.yaml";
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-// The 1-based line of the first line of `path` that starts with `prefix`.
-int line_starting_with(const std::string& path, const std::string& prefix) {
-  std::ifstream in(path);
-  int n = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++n;
-    if (line.rfind(prefix, 0) == 0) return n;
-  }
-  ADD_FAILURE() << "no line starting with '" << prefix << "' in " << path;
-  return 0;
-}
+using namespace hilbench::server::testing;
 
 const CampaignRun& find_run(const Campaign& campaign, const std::string& name) {
   for (const CampaignRun& run : campaign.runs) {
@@ -43,25 +26,11 @@ const CampaignRun& find_run(const Campaign& campaign, const std::string& name) {
   throw std::runtime_error("no run " + name);
 }
 
-class CampaignTest : public ::testing::Test {
+class CampaignTest : public TempDirTest {
  protected:
   void SetUp() override {
-    static std::atomic<int> counter{0};
-    std::random_device rd;
-    dir_ =
-        fs::temp_directory_path() / ("hilbench_campaign_test_" + std::to_string(::getpid()) + "_" +
-                                     std::to_string(counter++) + "_" + std::to_string(rd()));
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
     base_ = load_config_dir(kConfigDir);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << text;
-    return path.string();
   }
   // Writes `yaml` as a campaign and returns the ConfigError load_campaign throws for it.
   std::string load_error(const std::string& yaml, const std::vector<std::string>& cli = {}) {
@@ -76,7 +45,6 @@ class CampaignTest : public ::testing::Test {
     ADD_FAILURE() << "expected a ConfigError for:\n" << yaml;
     return {};
   }
-  fs::path dir_;
   std::string path_;
   ConfigTree base_;
 };

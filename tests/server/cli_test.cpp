@@ -13,17 +13,15 @@
 #include <sstream>
 #include <string>
 
+#include "server_test_support.hpp"
+
 namespace {
 
-namespace fs = std::filesystem;
+using namespace hilbench::server::testing;
 
 const std::string kSourceDir = HILBENCH_SOURCE_DIR;
 const std::string kConfigDir = kSourceDir + "/config";
 const std::string kExecutable = HILBENCH_EXECUTABLE;
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 std::string read_file(const fs::path& path) {
   std::ifstream in(path);
@@ -39,44 +37,14 @@ std::size_t line_count(const std::string& text) {
   return n;
 }
 
-// The 1-based line of the first line of `path` that starts with `prefix`.
-int line_starting_with(const std::string& path, const std::string& prefix) {
-  std::ifstream in(path);
-  int n = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++n;
-    if (line.rfind(prefix, 0) == 0) return n;
-  }
-  ADD_FAILURE() << "no line starting with '" << prefix << "' in " << path;
-  return 0;
-}
-
 struct CliResult {
   int status = -1;  ///< exit status, -1 when the process did not exit normally
   std::string out;
   std::string err;
 };
 
-class CliTest : public ::testing::Test {
+class CliTest : public TempDirTest {
  protected:
-  void SetUp() override {
-    static std::atomic<int> counter{0};
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("hilbench_cli_test_" + std::to_string(::getpid()) + "_" +
-                                        std::to_string(counter++) + "_" + std::to_string(rd()));
-    fs::create_directories(dir_);
-    ASSERT_TRUE(fs::exists(kExecutable)) << kExecutable;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    fs::create_directories(path.parent_path());
-    std::ofstream(path) << text;
-    return path.string();
-  }
   // Runs `hilbench <args>` in `cwd` (default: the temp dir), capturing stdout and stderr.
   CliResult run(const std::string& args, const std::string& cwd = "") {
     const int n = calls_++;
@@ -92,7 +60,6 @@ class CliTest : public ::testing::Test {
     r.err = read_file(err);
     return r;
   }
-  fs::path dir_;
   int calls_ = 0;
 };
 

@@ -13,31 +13,16 @@
 #include <random>
 #include <string>
 
+#include "server_test_support.hpp"
+
 namespace hilbench::server {
 namespace {
 
-namespace fs = std::filesystem;
+using namespace hilbench::server::testing;
 
 // A fresh directory under the system temp dir, removed with the fixture.
-class ConfigTreeTest : public ::testing::Test {
+class ConfigTreeTest : public TempDirTest {
  protected:
-  void SetUp() override {
-    static std::atomic<int> counter{0};
-    std::random_device rd;
-    dir_ =
-        fs::temp_directory_path() / ("hilbench_config_tree_test_" + std::to_string(::getpid()) +
-                                     "_" + std::to_string(counter++) + "_" + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << text;
-    return path.string();
-  }
   // The message of the ConfigError f throws; fails the test when it throws nothing.
   template <typename F>
   static std::string error_of(F&& f) {
@@ -49,7 +34,6 @@ class ConfigTreeTest : public ::testing::Test {
     ADD_FAILURE() << "expected a ConfigError";
     return {};
   }
-  fs::path dir_;
 };
 
 TEST(ConfigSourceTest, DescribeIsFileColonLineOrJustTheOrigin) {

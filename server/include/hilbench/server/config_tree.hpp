@@ -26,6 +26,10 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Reads and parses a YAML file; ConfigError names the file (and the line of a syntax error).
+/// `what` says what the file is, for the message ("campaign file").
+YAML::Node load_yaml_file(const std::string& path, const std::string& what);
+
 struct ConfigEntry {
   YAML::Node value;
   ConfigSource source;

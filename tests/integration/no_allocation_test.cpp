@@ -1,0 +1,38 @@
+// The whole lockstep loop (plant, sensors, disturbances, estimator, attitude controller, altitude
+// hold, mixer, metrics, logging into reserved storage) does not allocate: a run's allocation
+// count, all of it set-up, does not grow with its simulated duration.
+#include <gtest/gtest.h>
+
+#include "common/counting_allocator.hpp"
+#include "integration_helpers.hpp"
+
+namespace hilbench::server {
+namespace {
+
+long allocations_of_run(const BenchConfig& config, bool keep_log) {
+  const long before = hilbench::testing::allocation_count();
+  const RunResult result = run_lockstep(config, keep_log);
+  EXPECT_FALSE(result.metrics.diverged);
+  return hilbench::testing::allocation_count() - before;
+}
+
+TEST(NoAllocation, CounterSeesAllocations) {
+  const long before = hilbench::testing::allocation_count();
+  int* volatile p = new int(3);
+  delete p;
+  EXPECT_EQ(hilbench::testing::allocation_count() - before, 1);
+}
+
+TEST(NoAllocation, LockstepLoopAllocationsDoNotGrowWithDuration) {
+  for (const char* run : {"d_rc_large_delta_plus", "e_hover_experiment"}) {
+    for (const bool keep_log : {false, true}) {
+      const BenchConfig short_run = testing::paper_run_config(run, {"bench.duration_s=6"});
+      const BenchConfig long_run = testing::paper_run_config(run, {"bench.duration_s=18"});
+      EXPECT_EQ(allocations_of_run(short_run, keep_log), allocations_of_run(long_run, keep_log))
+          << run << (keep_log ? " with log" : " without log");
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hilbench::server

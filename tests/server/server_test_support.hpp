@@ -1,0 +1,59 @@
+#pragma once
+// Helpers shared by the server tests: paths of the shipped configuration, text searches, and a
+// fixture owning a fresh temporary directory.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+namespace hilbench::server::testing {
+
+namespace fs = std::filesystem;
+
+inline const std::string kConfigDir = HILBENCH_SOURCE_DIR "/config";
+inline const std::string kPaperCampaign = HILBENCH_SOURCE_DIR "/config/campaigns/paper.yaml";
+
+inline bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+/// The 1-based line of the first line of `path` that starts with `prefix`.
+inline int line_starting_with(const std::string& path, const std::string& prefix) {
+  std::ifstream in(path);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++n;
+    if (line.rfind(prefix, 0) == 0) return n;
+  }
+  ADD_FAILURE() << "no line starting with '" << prefix << "' in " << path;
+  return 0;
+}
+
+/// A fresh directory under the system temp dir for each test, removed afterwards.
+class TempDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    static std::atomic<int> counter{0};
+    std::random_device rd;
+    dir_ = fs::temp_directory_path() / ("hilbench_test_" + std::to_string(::getpid()) + "_" +
+                                        std::to_string(counter++) + "_" + std::to_string(rd()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path path = dir_ / name;
+    fs::create_directories(path.parent_path());
+    std::ofstream(path) << text;
+    return path.string();
+  }
+  fs::path dir_;
+};
+
+}  // namespace hilbench::server::testing
