@@ -36,6 +36,9 @@ void print_run_line(const RunRecord& r) {
           : 0.0,
       r.result.wall_time_s > 0 ? m.simulated_time_s / r.result.wall_time_s : 0.0,
       m.diverged ? "   DIVERGED" : "");
+  if (r.config.feedback == FeedbackMode::kTrueState) {
+    std::printf("%-28s (true-state feedback: paper reproduction only, not a bench mode)\n", "");
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "config_schema.hpp"
 #include "hilbench/controller/axes.hpp"
+#include "hilbench/controller/lqr.hpp"
 
 namespace hilbench::server {
 namespace {
@@ -67,6 +68,13 @@ void check_cross_field_rules(const ConfigTree& tree, const BenchConfig& c) {
                    " s at bench.physics_rate_hz) for the RK4 integration to resolve it");
   }
   for (int i = 0; i < 3; ++i) {
+    // The LQR must have a stabilizing solution for the weights given: say which key to change.
+    try {
+      (void)controller::design_axis_lqr(c.attitude.a_nominal[i], c.attitude.lqr[i]);
+    } catch (const std::invalid_argument& e) {
+      const std::string axis(controller::kAxisNames[i]);
+      cross_fail(tree, "controller.lqr." + axis + ".q_diag", e.what());
+    }
     if (c.attitude.mode == controller::ControlMode::kLqrRobust &&
         !(c.attitude.f_l_rad_s[i] > c.attitude.f_s_rad_s[i])) {
       const std::string axis(controller::kAxisNames[i]);
