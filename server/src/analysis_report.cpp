@@ -34,7 +34,7 @@ nlohmann::json delay_case_json(const controller::DelayCaseStability& d) {
 }
 
 std::string rate_text(double hz) {
-  if (hz <= 0) return "none between the search limits (see hilbench analyze)";
+  if (hz <= 0) return "none of the rates searched";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.0f Hz", hz);
   return buf;
