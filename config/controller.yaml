@@ -5,7 +5,7 @@ controller:
   mode: lqr_rc                 # lqr | lqr_rc
   rate_hz: 1000                # 50 .. 2000; must divide bench.physics_rate_hz
   discretization: tustin       # euler | zoh | tustin (see hilbench analyze)
-  feedback: true_state         # estimator | true_state (paper reproduction only)
+  feedback: estimator          # estimator | true_state (paper reproduction only)
   nominal_effectiveness:
     pitch: 2.9630
     roll: 1.8286

@@ -121,9 +121,19 @@ void check_structure(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q) {
          " cannot be moved by the input, so no stabilizing solution exists");
   }
   // Unobservable modes: A restricted to the null space of [Q; Q A; ...] = complement of the
-  // Krylov space of (A^T, Q).
+  // Krylov space of (A^T, Q). Only the range of Q matters, not its magnitudes, so Q is replaced
+  // by the projector onto its range: weights spanning many decades (1e-6 next to 1e6) must not
+  // look like a zero weight to the rank decision.
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> q_eigen(Q);
+  const double q_max = q_eigen.eigenvalues().cwiseAbs().maxCoeff();
+  MatrixXd q_support = MatrixXd::Zero(Q.rows(), Q.cols());
+  for (Eigen::Index i = 0; i < Q.rows(); ++i) {
+    if (q_eigen.eigenvalues()(i) > 1e-14 * q_max) {
+      q_support += q_eigen.eigenvectors().col(i) * q_eigen.eigenvectors().col(i).transpose();
+    }
+  }
   const std::string unobservable =
-      modes_not_in_open_lhp(A, range_complement(krylov(A.transpose(), Q)));
+      modes_not_in_open_lhp(A, range_complement(krylov(A.transpose(), q_support)));
   if (!unobservable.empty()) {
     fail("(Q, A) is not detectable: mode(s) " + unobservable +
          " are not penalized by Q (give the states involved a positive weight), so no "
@@ -204,8 +214,12 @@ CareSolution solve_care(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q,
   const double min_abs_real = h_eig.real().cwiseAbs().minCoeff();
   if (min_abs_real <= 100.0 * kEps * std::max(1.0, H.norm())) {
     std::ostringstream os;
-    os << "the Hamiltonian matrix has an eigenvalue on the imaginary axis (|Re| = " << min_abs_real
-       << "), so no stabilizing solution exists";
+    // Structure was checked above, so an exactly imaginary eigenvalue is not expected here:
+    // what remains is a pole too slow to resolve against the matrix's scale.
+    os << "the Hamiltonian matrix has an eigenvalue within rounding of the imaginary axis (|Re| = "
+       << min_abs_real << " against a norm of " << H.norm()
+       << "): the weights span too many decades for a reliable solution; bring Q, R and the "
+          "input gain closer in scale";
     fail(os.str());
   }
 

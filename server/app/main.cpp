@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   analyze_cmd
       ->add_option("--delta-steps", analyze.delta_steps, "grid points over delta in [-0.8, 0.8]")
       ->capture_default_str()
-      ->check(CLI::Range(2, 10001));
+      ->check(CLI::Range(2, 401));
   analyze_cmd->add_flag("--no-actuator-lag", analyze.no_actuator_lag,
                         "leave the motor lag out of the plant model (the paper's ideal plant)");
 

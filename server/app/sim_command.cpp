@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <set>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "hilbench/server/analysis_report.hpp"
@@ -62,7 +63,13 @@ int run_sim_command(const CommonOptions& common, const SimOptions& options) {
     if (!found) throw ConfigError("--run " + name + ": no such run in " + campaign.file);
   }
 
-  fs::create_directories(options.out_dir);
+  try {
+    if (options.out_dir.empty()) throw std::runtime_error("empty path");
+    fs::create_directories(options.out_dir);
+  } catch (const std::exception& e) {
+    throw ConfigError("--out " + options.out_dir + ": cannot create the output directory (" +
+                      e.what() + ")");
+  }
   nlohmann::json summary = {{"campaign", campaign.name},      {"description", campaign.description},
                             {"campaign_file", campaign.file}, {"config_dir", common.config_dir},
                             {"set", common.assignments},      {"runs", nlohmann::json::array()}};

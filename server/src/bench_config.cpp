@@ -1,5 +1,6 @@
 #include "hilbench/server/bench_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -61,6 +62,16 @@ void check_cross_field_rules(const ConfigTree& tree, const BenchConfig& c) {
   if (c.log_rate_hz > c.physics_rate_hz) {
     cross_fail(tree, "bench.log_rate_hz", "must not exceed bench.physics_rate_hz");
   }
+  // The time series is kept in memory until the run ends (the loop never touches the disk).
+  constexpr double kMaxLogRows = 2e6;  // ~0.5 GB of rows
+  const double log_rows = c.duration_s * std::min(c.log_rate_hz, c.attitude.rate_hz);
+  if (log_rows > kMaxLogRows) {
+    cross_fail(tree, "bench.log_rate_hz",
+               "bench.duration_s times the log rate gives " +
+                   std::to_string(static_cast<long>(log_rows)) +
+                   " time-series rows, more than the 2000000 kept in memory; lower the log "
+                   "rate or split the run");
+  }
   // RK4 on w' = -w / tau is stable for dt / tau < 2.78; keep a margin so the lag is resolved.
   if (c.vehicle.rotor.motor_time_constant_s * c.physics_rate_hz < 2.0) {
     cross_fail(tree, "vehicle.rotor.motor_time_constant_s",
@@ -73,7 +84,9 @@ void check_cross_field_rules(const ConfigTree& tree, const BenchConfig& c) {
       (void)controller::design_axis_lqr(c.attitude.a_nominal[i], c.attitude.lqr[i]);
     } catch (const std::invalid_argument& e) {
       const std::string axis(controller::kAxisNames[i]);
-      cross_fail(tree, "controller.lqr." + axis + ".q_diag", e.what());
+      cross_fail(tree, "controller.lqr." + axis + ".q_diag",
+                 std::string(e.what()) + " (with controller.lqr." + axis + ".pi and " +
+                     "controller.nominal_effectiveness." + axis + ")");
     }
     if (c.attitude.mode == controller::ControlMode::kLqrRobust &&
         !(c.attitude.f_l_rad_s[i] > c.attitude.f_s_rad_s[i])) {
@@ -135,13 +148,29 @@ std::string config_value_text(const BenchConfig& config, const std::string& key)
 }
 
 ConfigTree load_config_dir(const std::string& config_dir) {
+  // Each file owns its sections, so that no file silently overrides another.
+  const std::pair<const char*, std::set<std::string>> files[] = {
+      {"vehicle.yaml", {"vehicle"}},
+      {"controller.yaml", {"controller"}},
+      {"bench.yaml", {"bench", "sensors", "disturbance", "perturbation", "reference"}},
+  };
   ConfigTree tree;
-  for (const char* name : {"vehicle.yaml", "controller.yaml", "bench.yaml"}) {
+  for (const auto& [name, sections] : files) {
     const std::filesystem::path path = std::filesystem::path(config_dir) / name;
-    if (!std::filesystem::exists(path)) {
+    if (!std::filesystem::is_regular_file(path)) {
       throw ConfigError(path.string() +
                         ": missing (the config directory must hold vehicle.yaml, "
                         "controller.yaml and bench.yaml)");
+    }
+    ConfigTree file_tree;
+    file_tree.merge_file(path.string());
+    for (const auto& [key, entry] : file_tree.entries()) {
+      const std::string section = key.substr(0, key.find('.'));
+      if (sections.count(section) == 0) {
+        schema::fail(entry, key,
+                     "section '" + section + "' does not belong in " + name +
+                         " (each file of the config directory holds its own sections)");
+      }
     }
     tree.merge_file(path.string());
   }

@@ -1,5 +1,6 @@
 #include "hilbench/server/config_tree.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -11,6 +12,9 @@ std::string ConfigSource::describe() const {
 }
 
 YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
+  if (std::filesystem::is_directory(path)) {
+    throw ConfigError(path + ": is a directory, expected a " + what);
+  }
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open the " + what + " for reading");
   std::stringstream text;
@@ -27,7 +31,8 @@ void ConfigTree::merge_file(const std::string& path) {
   const YAML::Node root = load_yaml_file(path, "file");
   if (root.IsNull()) return;  // an empty file changes nothing
   if (!root.IsMap()) throw ConfigError(path + ":1: the top level must be a map of sections");
-  merge_leaves(root, "", path);
+  std::set<std::string> merged;
+  merge_leaves(root, "", path, merged);
 }
 
 void ConfigTree::merge_node(const YAML::Node& map, const std::string& file) {
@@ -35,11 +40,12 @@ void ConfigTree::merge_node(const YAML::Node& map, const std::string& file) {
     throw ConfigError(file + ":" + std::to_string(map.Mark().line + 1) +
                       ": expected a map of key: value");
   }
-  merge_leaves(map, "", file);
+  std::set<std::string> merged;
+  merge_leaves(map, "", file, merged);
 }
 
 void ConfigTree::merge_leaves(const YAML::Node& node, const std::string& prefix,
-                              const std::string& file) {
+                              const std::string& file, std::set<std::string>& merged_keys) {
   std::set<std::string> seen;  // YAML forbids duplicate keys; yaml-cpp keeps both silently
   for (const auto& item : node) {
     const int line = item.first.Mark().line + 1;
@@ -52,10 +58,16 @@ void ConfigTree::merge_leaves(const YAML::Node& node, const std::string& prefix,
       throw ConfigError(file + ":" + std::to_string(line) + ": " + key + ": appears twice");
     }
     if (item.second.IsMap()) {
-      merge_leaves(item.second, key, file);
+      merge_leaves(item.second, key, file, merged_keys);
     } else if (item.second.IsNull()) {
       throw ConfigError(file + ":" + std::to_string(line) + ": " + key + ": has no value");
     } else {
+      // The same leaf reached twice in one file, e.g. as "a.b: 1" and as "a: {b: 2}".
+      if (!merged_keys.insert(key).second) {
+        throw ConfigError(file + ":" + std::to_string(line) + ": " + key +
+                          ": set twice in this file (also at line " +
+                          std::to_string(entries_.at(key).source.line) + ")");
+      }
       put(key, ConfigEntry{item.second, ConfigSource{file, line}});
     }
   }

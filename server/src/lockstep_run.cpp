@@ -1,5 +1,6 @@
 #include "hilbench/server/lockstep_run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -13,6 +14,7 @@ namespace {
 constexpr double kDegPerRad = 180.0 / M_PI;
 constexpr double kTakeoffClimbRate_m_s = 1.0;
 constexpr double kDivergedAngle_deg = 80.0;
+constexpr double kDivergedRate_rad_s = 30.0;  // ~1700 deg/s: no controlled flight spins this fast
 
 double wrap_pi(double angle_rad) { return std::remainder(angle_rad, 2.0 * M_PI); }
 
@@ -93,9 +95,12 @@ class InProcessFlightController final : public plant::FlightControllerPort {
                    sat != 0, (sat & controller::kMixerCollectiveTrimmed) != 0,
                    thrust.altitude_ref_m - thrust.altitude_m, controller_period_s_);
     }
+    // Diverged: tipped over, spinning up (the yaw error wraps, so a runaway yaw shows only in
+    // the body rate), or a non-finite state.
     if (!std::isfinite(error_deg[0] + error_deg[1] + error_deg[2]) ||
         std::abs(kDegPerRad * true_attitude.angle_rad[0]) > kDivergedAngle_deg ||
-        std::abs(kDegPerRad * true_attitude.angle_rad[1]) > kDivergedAngle_deg) {
+        std::abs(kDegPerRad * true_attitude.angle_rad[1]) > kDivergedAngle_deg ||
+        !(truth.omega_body_rad_s.norm() < kDivergedRate_rad_s)) {
       diverged_ = true;
       diverged_at_s_ = time_s;
     }
@@ -183,7 +188,9 @@ RunResult run_lockstep(const BenchConfig& config, bool keep_log) {
   const auto ticks =
       static_cast<std::uint64_t>(std::llround(config.duration_s * config.physics_rate_hz));
   if (keep_log) {
-    result.log.reserve(static_cast<std::size_t>(config.duration_s * config.log_rate_hz) + 2);
+    // Rows are written on controller ticks, so the controller rate bounds the log rate.
+    const double rows_per_s = std::min(config.log_rate_hz, config.attitude.rate_hz);
+    result.log.reserve(static_cast<std::size_t>(config.duration_s * rows_per_s) + 2);
   }
   InProcessFlightController port(config, stack, result, keep_log);
   plant::LockstepState state = loop.initial_state(initial_plant_state(config, plant), config.seed);

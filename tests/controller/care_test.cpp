@@ -167,3 +167,19 @@ TEST(Care, RandomGeneralSystems) {
 
 }  // namespace
 }  // namespace hilbench::controller
+
+namespace hilbench::controller {
+namespace {
+
+// Weights spanning twelve decades are unusual but legitimate: the structural check looks at the
+// range of Q, not its magnitudes, and the solution passes the residual check.
+TEST(CareWideRange, WeightsSpanningManyDecadesAreSolved) {
+  for (const double pi : {1e-6, 1.0, 1e6}) {
+    const AxisLqrDesign d = design_axis_lqr(1.0, AxisLqrWeights{{1e6, 0.0, 1e-6}, pi});
+    EXPECT_LT(d.riccati_relative_residual, 1e-9) << pi;
+    for (const auto& pole : d.closed_loop_poles) EXPECT_LT(pole.real(), 0.0) << pi;
+  }
+}
+
+}  // namespace
+}  // namespace hilbench::controller

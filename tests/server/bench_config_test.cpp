@@ -10,8 +10,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -71,7 +73,7 @@ TEST(ShippedConfigTest, LoadsWithThePapersValues) {
   EXPECT_EQ(c.attitude.rate_hz, 1000.0);
   EXPECT_EQ(c.attitude.mode, controller::ControlMode::kLqrRobust);
   EXPECT_EQ(c.attitude.discretization, controller::Discretization::kTustin);
-  EXPECT_EQ(c.feedback, FeedbackMode::kTrueState);
+  EXPECT_EQ(c.feedback, FeedbackMode::kEstimator);
   EXPECT_EQ(c.physics_rate_hz, 1000.0);
   EXPECT_EQ(c.duration_s, 20.0);
   EXPECT_EQ(c.settle_time_s, 5.0);
@@ -335,7 +337,7 @@ TEST(ConfigValueTextTest, ShowsEffectiveValues) {
   EXPECT_EQ(config_value_text(c, "controller.rate_hz"), "1000");
   EXPECT_EQ(config_value_text(c, "controller.mode"), "lqr_rc");
   EXPECT_EQ(config_value_text(c, "controller.discretization"), "tustin");
-  EXPECT_EQ(config_value_text(c, "controller.feedback"), "true_state");
+  EXPECT_EQ(config_value_text(c, "controller.feedback"), "estimator");
   EXPECT_EQ(config_value_text(c, "controller.nominal_effectiveness.pitch"), "2.963");
   EXPECT_EQ(config_value_text(c, "controller.lqr.yaw.q_diag"), "[100, 10, 1]");
   EXPECT_EQ(config_value_text(c, "vehicle.inertia_kg_m2"), "[0.022, 0.024, 0.042]");
@@ -388,6 +390,74 @@ TEST(DescribeConfigKeysTest, OneLinePerKeyWithTypeAndDescription) {
   EXPECT_TRUE(contains(line_of("bench.initial_euler_deg"), "(list of 3 numbers in [-80, 80])"));
   EXPECT_TRUE(contains(line_of("perturbation.effectiveness_delta.pitch"), "(number in (-1, 1))"));
   EXPECT_TRUE(contains(line_of("vehicle.mass_kg"), "(number in (0, 1000])  vehicle mass"));
+}
+
+}  // namespace
+}  // namespace hilbench::server
+
+namespace hilbench::server {
+namespace {
+
+using namespace hilbench::server::testing;
+
+class ConfigDirTest : public TempDirTest {
+ protected:
+  // A copy of the shipped config dir, with `text` appended to one of its files.
+  std::string dir_with(const std::string& file, const std::string& text) {
+    for (const char* name : {"vehicle.yaml", "controller.yaml", "bench.yaml"}) {
+      std::ifstream in(kConfigDir + "/" + name);
+      std::stringstream content;
+      content << in.rdbuf();
+      write(std::string("cfg/") + name, content.str() + (file == name ? text : ""));
+    }
+    return (dir_ / "cfg").string();
+  }
+  static std::string error_of(const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "expected a ConfigError";
+    return {};
+  }
+};
+
+TEST_F(ConfigDirTest, ASectionInTheWrongFileIsRejected) {
+  const std::string dir = dir_with("controller.yaml", "vehicle:\n  mass_kg: 5\n");
+  const std::string message = error_of([&] { (void)load_config_dir(dir); });
+  EXPECT_TRUE(contains(message, "controller.yaml:")) << message;
+  EXPECT_TRUE(contains(message, "vehicle.mass_kg")) << message;
+  EXPECT_TRUE(contains(message, "does not belong")) << message;
+}
+
+TEST_F(ConfigDirTest, TheSameLeafSetTwiceInOneFileIsRejected) {
+  const std::string path =
+      write("twice.yaml", "controller.rate_hz: 500\ncontroller:\n  rate_hz: 250\n");
+  ConfigTree tree;
+  const std::string message = error_of([&] { tree.merge_file(path); });
+  EXPECT_TRUE(contains(message, path + ":3:")) << message;
+  EXPECT_TRUE(contains(message, "set twice")) << message;
+}
+
+TEST_F(ConfigDirTest, ATimeSeriesTooLargeForMemoryIsRejectedNamingTheKey) {
+  ConfigTree tree = load_config_dir(kConfigDir);
+  tree.apply_assignment("bench.duration_s=86400");
+  tree.apply_assignment("bench.log_rate_hz=1000");
+  const std::string message = error_of([&] { (void)build_bench_config(tree); });
+  EXPECT_TRUE(contains(message, "bench.log_rate_hz")) << message;
+  // The controller rate bounds the log rate: 86400 s at 50 Hz is 4.3 M rows, also too many.
+  tree.apply_assignment("controller.rate_hz=50");
+  tree.apply_assignment("sensors.imu.rate_hz=1000");
+  EXPECT_TRUE(contains(error_of([&] { (void)build_bench_config(tree); }), "rows"));
+}
+
+TEST_F(ConfigDirTest, AnLqrWithoutSolutionNamesItsKeys) {
+  ConfigTree tree = load_config_dir(kConfigDir);
+  tree.apply_assignment("controller.lqr.roll.q_diag=[0,0,0]");
+  const std::string message = error_of([&] { (void)build_bench_config(tree); });
+  EXPECT_TRUE(contains(message, "controller.lqr.roll.q_diag")) << message;
+  EXPECT_TRUE(contains(message, "detectable")) << message;
 }
 
 }  // namespace

@@ -169,7 +169,7 @@ TEST_F(CampaignTest, RunTreeLeavesTheBaseTreeAlone) {
   ASSERT_EQ(base_.entries().size(), before.entries().size());
   EXPECT_EQ(base_.find("controller.rate_hz")->value.as<double>(), 1000.0);
   EXPECT_EQ(base_.find("controller.mode")->value.Scalar(), "lqr_rc");
-  EXPECT_EQ(base_.find("controller.feedback")->value.Scalar(), "true_state");
+  EXPECT_EQ(base_.find("controller.feedback")->value.Scalar(), "estimator");
   EXPECT_EQ(base_.find("bench.seed")->value.as<int>(), 1);
   EXPECT_EQ(base_.find("controller.lqr.yaw.q_diag")->value[0].as<double>(), 100.0);
   EXPECT_EQ(base_.find("controller.rate_hz")->source.describe(),

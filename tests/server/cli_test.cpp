@@ -313,3 +313,35 @@ TEST_F(CliTest, SimWithABadRunSetNamesTheCampaignFileLineAndRun) {
 }
 
 }  // namespace
+
+namespace hilbench::server {
+namespace {
+
+class CliPathTest : public TempDirTest {};
+
+TEST_F(CliPathTest, BadOutputAndCampaignPathsAreOneLineErrorsNamingThem) {
+  const std::string exe = HILBENCH_EXECUTABLE;
+  auto stderr_of = [&](const std::string& args, int* status) {
+    const std::string err = (dir_ / "err.txt").string();
+    const int s = std::system(("'" + exe + "' " + args + " > /dev/null 2> '" + err + "'").c_str());
+    *status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+    std::ifstream in(err);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  int status = 0;
+  const std::string no_dir = stderr_of(
+      "sim --no-plots --out /dev/null/x --set bench.duration_s=1 "
+      "--set bench.settle_time_s=0.5",
+      &status);
+  EXPECT_EQ(status, 2);
+  EXPECT_TRUE(contains(no_dir, "--out /dev/null/x")) << no_dir;
+  const std::string dir_campaign =
+      stderr_of("sim --no-plots --campaign '" + dir_.string() + "'", &status);
+  EXPECT_EQ(status, 2);
+  EXPECT_TRUE(contains(dir_campaign, "is a directory")) << dir_campaign;
+}
+
+}  // namespace
+}  // namespace hilbench::server

@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -50,7 +51,8 @@ class ConfigTree {
 
  private:
   void put(const std::string& key, ConfigEntry entry);
-  void merge_leaves(const YAML::Node& node, const std::string& prefix, const std::string& file);
+  void merge_leaves(const YAML::Node& node, const std::string& prefix, const std::string& file,
+                    std::set<std::string>& merged_keys);
   std::map<std::string, ConfigEntry> entries_;
 };
 
