@@ -12,6 +12,10 @@ endfunction()
 
 hilbench_test_suite(controller_tests controller hilbench_controller)
 hilbench_test_suite(plant_tests plant hilbench_plant)
+# These include tests/common/counting_allocator.hpp: count direct malloc calls too.
+foreach(suite controller_tests plant_tests)
+  target_link_options(${suite} PRIVATE "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc")
+endforeach()
 
 if(HILBENCH_BUILD_BENCHMARKS)
   add_executable(lockstep_benchmark bench/lockstep_benchmark.cpp)
@@ -25,6 +29,7 @@ if(TARGET server_tests)
 endif()
 
 hilbench_test_suite(integration_tests integration hilbench_server)
+target_link_options(integration_tests PRIVATE "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc")
 
 # The paper campaign and its claims. paper.campaign runs the lockstep campaign once (a CTest
 # fixture); each claim is its own CTest test. Claims the analysis shows to be unreachable pass
@@ -48,6 +53,8 @@ add_test(NAME paper.hover_true_guard COMMAND paper_tests --gtest_filter=HoverExp
 set_tests_properties(paper.claim.hover_estimated paper.claim.hover_true paper.hover_true_guard
                      PROPERTIES FIXTURES_REQUIRED paper_campaign LABELS paper)
 add_test(NAME paper.claim_analysis COMMAND paper_tests --gtest_filter=ClaimAnalysis.*)
+add_test(NAME paper.unreachable_bands COMMAND paper_tests --gtest_filter=UnreachableClaims.*)
+set_tests_properties(paper.unreachable_bands PROPERTIES FIXTURES_REQUIRED paper_campaign LABELS paper)
 set_tests_properties(paper.claim_analysis PROPERTIES LABELS paper)
 # Unreachable as analysed (docs/paper-reproduction.md): expected to report "CLAIM NOT MET".
 set_tests_properties(paper.claim.d_vs_b.roll_minus paper.claim.d_vs_b.yaw_minus paper.claim.hover_true

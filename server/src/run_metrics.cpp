@@ -38,6 +38,7 @@ RunMetrics MetricsAccumulator::finish(RunMetrics base) const {
           std::sqrt(sum_sq_estimated_[i] / static_cast<double>(samples_));
     }
   }
+  base.metric_samples = samples_;
   base.saturation_time_s = saturation_time_s_;
   base.collective_trim_time_s = collective_trim_time_s_;
   base.max_abs_altitude_error_m = max_abs_altitude_error_m_;

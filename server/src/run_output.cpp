@@ -54,7 +54,7 @@ nlohmann::json run_summary_json(const RunRecord& record) {
   nlohmann::json axes = nlohmann::json::object();
   for (int i = 0; i < 3; ++i) {
     const AxisMetrics& a = m.axes[i];
-    axes[std::string(controller::kAxisNames[i])] = {
+    nlohmann::json axis = {
         {"rms_error_deg", a.rms_error_deg},
         {"max_abs_error_deg", a.max_abs_error_deg},
         {"rms_estimated_error_deg", a.rms_estimated_error_deg},
@@ -65,6 +65,14 @@ nlohmann::json run_summary_json(const RunRecord& record) {
         {"saturation_time_s", a.saturation_time_s},
         {"effectiveness_delta", c.perturbation.effectiveness_delta[i]},
     };
+    if (m.metric_samples == 0) {
+      // Stopped (diverged) before the settling window ended: there is nothing to report, and a
+      // 0 would read as perfect tracking.
+      for (auto& [key, value] : axis.items()) {
+        if (key != "effectiveness_delta") value = nullptr;
+      }
+    }
+    axes[std::string(controller::kAxisNames[i])] = axis;
   }
   const double sim_s = m.simulated_time_s;
   return {
@@ -84,6 +92,7 @@ nlohmann::json run_summary_json(const RunRecord& record) {
       {"wall_time_s", record.result.wall_time_s},
       {"realtime_factor", record.result.wall_time_s > 0 ? sim_s / record.result.wall_time_s : 0.0},
       {"diverged", m.diverged},
+      {"metric_samples", m.metric_samples},
       {"diverged_at_s", m.diverged_at_s},
       {"saturation_time_s", m.saturation_time_s},
       {"saturation_fraction",

@@ -1,11 +1,17 @@
 #pragma once
 // Replaces the global allocation functions of a test executable with counting versions, so that
 // a test can prove a hot path does not allocate. Include from exactly ONE source file per test
-// executable (the replacements are definitions).
+// executable (the replacements are definitions), and link that executable with
+// -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc (tests/CMakeLists.txt does) so that direct
+// malloc calls, e.g. Eigen's dynamic matrices, are counted too.
 #include <atomic>
 #include <cstddef>
 #include <cstdlib>
 #include <new>
+
+extern "C" void* __real_malloc(std::size_t size);
+extern "C" void* __real_calloc(std::size_t count, std::size_t size);
+extern "C" void* __real_realloc(void* p, std::size_t size);
 
 namespace hilbench::testing {
 
@@ -16,7 +22,7 @@ inline long allocation_count() { return g_allocation_count.load(std::memory_orde
 
 inline void* counted_alloc(std::size_t size) {
   g_allocation_count.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  if (void* p = __real_malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
 
@@ -29,6 +35,19 @@ inline void* counted_aligned_alloc(std::size_t size, std::align_val_t alignment)
 }
 
 }  // namespace hilbench::testing
+
+extern "C" void* __wrap_malloc(std::size_t size) {
+  hilbench::testing::g_allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __real_malloc(size);
+}
+extern "C" void* __wrap_calloc(std::size_t count, std::size_t size) {
+  hilbench::testing::g_allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __real_calloc(count, size);
+}
+extern "C" void* __wrap_realloc(void* p, std::size_t size) {
+  hilbench::testing::g_allocation_count.fetch_add(1, std::memory_order_relaxed);
+  return __real_realloc(p, size);
+}
 
 void* operator new(std::size_t size) { return hilbench::testing::counted_alloc(size); }
 void* operator new[](std::size_t size) { return hilbench::testing::counted_alloc(size); }

@@ -3,6 +3,9 @@
 // count, all of it set-up, does not grow with its simulated duration.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+#include <cstdlib>
+
 #include "common/counting_allocator.hpp"
 #include "integration_helpers.hpp"
 
@@ -21,6 +24,19 @@ TEST(NoAllocation, CounterSeesAllocations) {
   int* volatile p = new int(3);
   delete p;
   EXPECT_EQ(hilbench::testing::allocation_count() - before, 1);
+}
+
+TEST(NoAllocation, CounterSeesMallocAndEigenHeapMatrices) {
+  long before = hilbench::testing::allocation_count();
+  void* volatile p = std::malloc(64);
+  std::free(p);
+  EXPECT_EQ(hilbench::testing::allocation_count() - before, 1);
+  before = hilbench::testing::allocation_count();
+  {
+    Eigen::MatrixXd m = Eigen::MatrixXd::Identity(8, 8);  // heap storage via Eigen's malloc
+    EXPECT_EQ(m.trace(), 8.0);
+  }
+  EXPECT_GE(hilbench::testing::allocation_count() - before, 1);
 }
 
 TEST(NoAllocation, LockstepLoopAllocationsDoNotGrowWithDuration) {

@@ -8,10 +8,12 @@
 //        LQR + RC:  e1 / w = (1 - F) / (s^2 (1 + delta F) + a C(s))
 //    The 1 + delta F term is 0.2 near F = 1 when delta = -0.8: the compensator's rejection
 //    shrinks five-fold. At the paper's 10 rad/s the improvement is below 5x on every axis.
-// 2. Yaw authority. The paper's w_psi = 20 rad/s^2 exceeds what a hexarotor's drag torques can
-//    produce when only 20 % of them reach the body (delta = -0.8), by an order of magnitude.
+// 2. Yaw authority. The paper's w_psi = 20 rad/s^2 exceeds what a hexarotor's drag torques (and
+//    rotor spin-up reactions) can produce when only 20 % of them reach the body (delta = -0.8),
+//    seven-fold.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <complex>
 
 #include "hilbench/controller/axes.hpp"
@@ -60,14 +62,28 @@ TEST(ClaimAnalysis, YawAuthorityAtMinusEightyPercentIsFarBelowThePapersDisturban
   // Ask for far more yaw than exists; the mixer keeps what fits (trimming the collective).
   const controller::MixerOutput out =
       mixer.mix(config.vehicle.mass_kg * config.vehicle.gravity_m_s2, {0.0, 0.0, 1e6});
-  const double nominal_yaw_accel = config.attitude.a_nominal[controller::kYaw] * out.u_applied[2];
-  const double at_minus = 0.2 * nominal_yaw_accel;
+  const double static_yaw_accel = config.attitude.a_nominal[controller::kYaw] * out.u_applied[2];
+  // At the disturbance's 10 rad/s a rotor-speed swing dw also gives the spin-up reaction
+  // J_r s dw' (90 deg ahead of the drag torque 2 k_m w_hover dw), through the motor lag:
+  // authority x |1 + j omega J_r / (2 k_m w_hover)| / |1 + j omega tau|.
+  const auto& rotor = config.vehicle.rotor;
+  const double omega = config.disturbance.sine_frequency_rad_s[controller::kYaw];
+  const double hover_speed = std::sqrt(config.vehicle.mass_kg * config.vehicle.gravity_m_s2 /
+                                       (6.0 * rotor.thrust_coefficient_n_per_rad2_s2));
+  const double reaction_gain =
+      std::abs(Complex(1.0, omega * rotor.inertia_kg_m2 /
+                                (2.0 * rotor.drag_coefficient_nm_per_rad2_s2 * hover_speed)));
+  const double lag_gain = 1.0 / std::abs(Complex(1.0, omega * rotor.motor_time_constant_s));
+  const double dynamic_yaw_accel = static_yaw_accel * reaction_gain * lag_gain;
   const double w_psi_amplitude = config.disturbance.sine_amplitude_rad_s2[controller::kYaw];
   std::printf(
-      "yaw authority: %.2f rad/s^2 nominal, %.2f at delta -0.8, %.2f at +0.8; w_psi = %.0f\n",
-      nominal_yaw_accel, at_minus, 1.8 * nominal_yaw_accel, w_psi_amplitude);
+      "yaw authority at %.0f rad/s: %.2f rad/s^2 nominal (%.2f from drag alone), %.2f at delta "
+      "-0.8, %.2f at +0.8; w_psi = %.0f\n",
+      omega, dynamic_yaw_accel, static_yaw_accel, 0.2 * dynamic_yaw_accel, 1.8 * dynamic_yaw_accel,
+      w_psi_amplitude);
   EXPECT_EQ(w_psi_amplitude, 20.0);
-  EXPECT_LT(5.0 * at_minus, w_psi_amplitude);
+  EXPECT_LT(5.0 * 0.2 * dynamic_yaw_accel, w_psi_amplitude);  // short by more than 5x at -0.8
+  EXPECT_GT(1.8 * dynamic_yaw_accel, w_psi_amplitude);        // enough at +0.8 (claim met there)
 }
 
 }  // namespace

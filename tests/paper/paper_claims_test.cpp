@@ -73,6 +73,20 @@ INSTANTIATE_TEST_SUITE_P(Paper, CompensatorVersusLqr,
                                            ClaimCase{"roll", "minus"}, ClaimCase{"yaw", "minus"}),
                          [](const auto& info) { return info.param.axis + "_" + info.param.sign; });
 
+// The claims analysed as unreachable must stay where the analysis puts them, so that a regression
+// there fails (the "CLAIM NOT MET" tests above only prove the check ran):
+// - roll, delta -0.8: the linear model allows 3.49x at 10 rad/s; the simulation measured 4.5x;
+// - yaw, delta -0.8: authority-bound, so the mixer saturates nearly all the time.
+TEST(UnreachableClaims, StayWhereTheAnalysisPutsThem) {
+  const double roll_ratio =
+      max_error_deg("b_lqr_delta_minus", "roll") / max_error_deg("d_rc_large_delta_minus", "roll");
+  EXPECT_GE(roll_ratio, 3.0);
+  EXPECT_LT(roll_ratio, 5.0);
+  EXPECT_GT(run("d_rc_large_delta_minus").at("saturation_fraction").get<double>(), 0.9);
+  EXPECT_GT(run("b_lqr_delta_minus").at("axes").at("yaw").at("max_abs_error_deg").get<double>(),
+            10.0);
+}
+
 // What the paper could measure in its experiment: the attitude error seen by the onboard
 // estimator (the controller's e1).
 TEST(HoverExperiment, EstimatedErrorBelowATenthOfADegree) {

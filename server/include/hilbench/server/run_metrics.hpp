@@ -27,6 +27,8 @@ struct RunMetrics {
   double simulated_time_s = 0.0;
   std::uint64_t physics_steps = 0;
   std::uint64_t controller_steps = 0;
+  std::uint64_t metric_samples =
+      0;                  ///< controller ticks after settling; 0: no metrics (null in JSON)
   bool diverged = false;  ///< stopped early: attitude beyond 80 deg or a non-finite state
   double diverged_at_s = 0.0;
 };
