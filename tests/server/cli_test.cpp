@@ -224,6 +224,30 @@ TEST_F(CliTest, AnalyzeDeltaStepsChangesThePointCount) {
   EXPECT_EQ(j["axes"]["roll"]["no_delay"]["points"].size(), 5u);
 }
 
+// The rates a lockstep run can use (divisors of the physics rate), each judged over the whole
+// range: with the default f_l = 1000, f_s = 200, Tustin and the motor lag, 1 kHz is stable, 125 Hz
+// is not (the 5 Hz-grid search puts the limit at 185 Hz).
+TEST_F(CliTest, AnalyzeJudgesTheRatesThatDivideThePhysicsRate) {
+  const CliResult r = run("analyze --json --delta-steps 9");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  bool saw_1000 = false;
+  bool saw_125 = false;
+  for (const auto& rate : j.at("rates_dividing_physics_rate")) {
+    const double hz = rate.at("rate_hz").get<double>();
+    EXPECT_DOUBLE_EQ(std::fmod(1000.0, hz), 0.0) << hz;
+    if (hz == 1000.0) {
+      saw_1000 = true;
+      EXPECT_TRUE(rate.at("stable_without_delay").get<bool>());
+    }
+    if (hz == 125.0) {
+      saw_125 = true;
+      EXPECT_FALSE(rate.at("stable_without_delay").get<bool>());
+    }
+  }
+  EXPECT_TRUE(saw_1000 && saw_125) << r.out.substr(0, 200);
+}
+
 TEST_F(CliTest, AnalyzeWarnsOnStderrWhenUnstableButExitsZero) {
   const CliResult r =
       run("analyze --set controller.discretization=euler --set controller.rate_hz=250");
