@@ -22,7 +22,7 @@ struct ReferenceRow {
   std::array<std::complex<double>, 3> poles;  // slowest first, negative imaginary part first
 };
 
-// /work/shared/notes/reference-gains.md, as printed there (5-6 significant figures).
+// ../shared/notes/reference-gains.md, as printed there (5-6 significant figures).
 const ReferenceRow kRows[] = {
     {"sim pitch",
      2.9630,

@@ -15,6 +15,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "server_test_support.hpp"
@@ -412,14 +413,9 @@ class ConfigDirTest : public TempDirTest {
     }
     return (dir_ / "cfg").string();
   }
-  static std::string error_of(const std::function<void()>& f) {
-    try {
-      f();
-    } catch (const ConfigError& e) {
-      return e.what();
-    }
-    ADD_FAILURE() << "expected a ConfigError";
-    return {};
+  template <typename F>
+  static std::string error_of(F&& f) {
+    return config_error_of(std::forward<F>(f));
   }
 };
 

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "server_test_support.hpp"
 
@@ -23,16 +24,9 @@ using namespace hilbench::server::testing;
 // A fresh directory under the system temp dir, removed with the fixture.
 class ConfigTreeTest : public TempDirTest {
  protected:
-  // The message of the ConfigError f throws; fails the test when it throws nothing.
   template <typename F>
   static std::string error_of(F&& f) {
-    try {
-      f();
-    } catch (const ConfigError& e) {
-      return e.what();
-    }
-    ADD_FAILURE() << "expected a ConfigError";
-    return {};
+    return config_error_of(std::forward<F>(f));
   }
 };
 

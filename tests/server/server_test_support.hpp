@@ -10,6 +10,8 @@
 #include <random>
 #include <string>
 
+#include "hilbench/server/config_tree.hpp"
+
 namespace hilbench::server::testing {
 
 namespace fs = std::filesystem;
@@ -31,6 +33,18 @@ inline int line_starting_with(const std::string& path, const std::string& prefix
   }
   ADD_FAILURE() << "no line starting with '" << prefix << "' in " << path;
   return 0;
+}
+
+/// The message of the ConfigError f throws; fails the test when it throws nothing.
+template <typename F>
+std::string config_error_of(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a ConfigError";
+  return {};
 }
 
 /// A fresh directory under the system temp dir for each test, removed afterwards.
