@@ -19,9 +19,10 @@ TEST(FlightControlStack, EstimatorFeedbackUsesOnlyTheEstimate) {
   const FlightControlStack stack(default_config());
   FlightControlState state;
   const Eigen::Quaterniond tilted = quaternion_from_euler_paper({0.05, -0.03, 0.2});
-  stack.on_imu_sample(state, Eigen::Vector3d::Zero(), tilted.conjugate() * Eigen::Vector3d(0, 0, -9.80665),
-                      1e-3);
-  const FlightControlOutput out = stack.control(state, AttitudeReference{}, ThrustDemand{}, nullptr);
+  stack.on_imu_sample(state, Eigen::Vector3d::Zero(),
+                      tilted.conjugate() * Eigen::Vector3d(0, 0, -9.80665), 1e-3);
+  const FlightControlOutput out =
+      stack.control(state, AttitudeReference{}, ThrustDemand{}, nullptr);
   const AttitudeMeasurement estimate = stack.estimated_attitude(state);
   EXPECT_LT((out.measurement.angle_rad - estimate.angle_rad).norm(), 1e-12);
   EXPECT_NEAR(out.command.e1[kPitch], 0.05, 1e-6);  // from the accelerometer, not from a truth
