@@ -248,4 +248,11 @@ SampledDataReport analyze_sampled_data(const AttitudeControllerConfig& config,
   return report;
 }
 
+SampledDataReport analyze_at_configured_rate(const AttitudeControllerConfig& config,
+                                             SampledDataOptions options) {
+  options.rate_search_min_hz = config.rate_hz;
+  options.rate_search_max_hz = config.rate_hz;
+  return analyze_sampled_data(config, options);
+}
+
 }  // namespace hilbench::controller

@@ -11,7 +11,8 @@ namespace {
 
 // The analysis searches rates on a 5 Hz grid, but a lockstep run needs a controller rate that
 // divides the physics rate: the stability of each such rate, both delay cases, all axes.
-nlohmann::json usable_rates(const BenchConfig& config, controller::SampledDataOptions options) {
+nlohmann::json usable_rates(const BenchConfig& config,
+                            const controller::SampledDataOptions& options) {
   nlohmann::json rates = nlohmann::json::array();
   for (int divider = 1; divider <= 2000; ++divider) {
     const double rate_hz = config.physics_rate_hz / divider;
@@ -20,10 +21,8 @@ nlohmann::json usable_rates(const BenchConfig& config, controller::SampledDataOp
     if (std::abs(rate_hz - std::round(rate_hz)) > 1e-9) continue;
     controller::AttitudeControllerConfig attitude = config.attitude;
     attitude.rate_hz = rate_hz;
-    options.rate_search_min_hz = rate_hz;
-    options.rate_search_max_hz = rate_hz;
     const controller::SampledDataReport report =
-        controller::analyze_sampled_data(attitude, options);
+        controller::analyze_at_configured_rate(attitude, options);
     bool no_delay = true;
     bool one_sample_delay = true;
     for (const auto& axis : report.axes) {

@@ -21,9 +21,7 @@ namespace fs = std::filesystem;
 std::string stability_warning(const BenchConfig& config) {
   controller::SampledDataOptions options;
   options.actuator_time_constant_s = config.vehicle.rotor.motor_time_constant_s;
-  options.rate_search_min_hz = config.attitude.rate_hz;
-  options.rate_search_max_hz = config.attitude.rate_hz;
-  return analysis_warning(controller::analyze_sampled_data(config.attitude, options));
+  return analysis_warning(controller::analyze_at_configured_rate(config.attitude, options));
 }
 
 void print_run_line(const RunRecord& r) {

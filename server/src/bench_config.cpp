@@ -172,7 +172,7 @@ ConfigTree load_config_dir(const std::string& config_dir) {
                          " (each file of the config directory holds its own sections)");
       }
     }
-    tree.merge_file(path.string());
+    tree.merge_tree(file_tree);
   }
   return tree;
 }

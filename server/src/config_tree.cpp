@@ -73,6 +73,10 @@ void ConfigTree::merge_leaves(const YAML::Node& node, const std::string& prefix,
   }
 }
 
+void ConfigTree::merge_tree(const ConfigTree& other) {
+  for (const auto& [key, entry] : other.entries_) put(key, entry);
+}
+
 void ConfigTree::apply_assignment(const std::string& assignment, const std::string& origin) {
   const auto equals = assignment.find('=');
   if (equals == std::string::npos || equals == 0) {

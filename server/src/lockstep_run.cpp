@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hilbench/controller/axes.hpp"
+#include "hilbench/controller/euler.hpp"
 #include "hilbench/plant/lockstep_loop.hpp"
 #include "hilbench/server/reference_signal.hpp"
 
@@ -151,10 +152,8 @@ class InProcessFlightController final : public plant::FlightControllerPort {
 plant::PlantState initial_plant_state(const BenchConfig& config, const plant::HexarotorPlant& p) {
   if (config.start == StartMode::kGround) return p.ground_state();
   plant::PlantState s = p.hover_state(config.start_altitude_m);
-  const Eigen::Vector3d e = config.initial_euler_deg * (M_PI / 180.0);  // [pitch roll yaw]
-  s.q_world_from_body = Eigen::AngleAxisd(e[2], Eigen::Vector3d::UnitZ()) *
-                        Eigen::AngleAxisd(e[0], Eigen::Vector3d::UnitY()) *
-                        Eigen::AngleAxisd(e[1], Eigen::Vector3d::UnitX());
+  s.q_world_from_body =
+      controller::quaternion_from_euler_paper(config.initial_euler_deg * (M_PI / 180.0));
   return s;
 }
 

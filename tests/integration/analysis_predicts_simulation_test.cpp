@@ -19,9 +19,7 @@ struct Setting {
 bool analysis_says_stable(const BenchConfig& config) {
   controller::SampledDataOptions options;
   options.actuator_time_constant_s = config.vehicle.rotor.motor_time_constant_s;
-  options.rate_search_min_hz = config.attitude.rate_hz;
-  options.rate_search_max_hz = config.attitude.rate_hz;
-  return controller::analyze_sampled_data(config.attitude, options).stable_everywhere();
+  return controller::analyze_at_configured_rate(config.attitude, options).stable_everywhere();
 }
 
 TEST(AnalysisPredictsSimulation, StableAndUnstableSettingsBehaveAsPredicted) {

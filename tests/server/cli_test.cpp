@@ -341,30 +341,16 @@ TEST_F(CliTest, SimWithABadRunSetNamesTheCampaignFileLineAndRun) {
 namespace hilbench::server {
 namespace {
 
-class CliPathTest : public TempDirTest {};
-
-TEST_F(CliPathTest, BadOutputAndCampaignPathsAreOneLineErrorsNamingThem) {
-  const std::string exe = HILBENCH_EXECUTABLE;
-  auto stderr_of = [&](const std::string& args, int* status) {
-    const std::string err = (dir_ / "err.txt").string();
-    const int s = std::system(("'" + exe + "' " + args + " > /dev/null 2> '" + err + "'").c_str());
-    *status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-    std::ifstream in(err);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  };
-  int status = 0;
-  const std::string no_dir = stderr_of(
-      "sim --no-plots --out /dev/null/x --set bench.duration_s=1 "
-      "--set bench.settle_time_s=0.5",
-      &status);
-  EXPECT_EQ(status, 2);
-  EXPECT_TRUE(contains(no_dir, "--out /dev/null/x")) << no_dir;
-  const std::string dir_campaign =
-      stderr_of("sim --no-plots --campaign '" + dir_.string() + "'", &status);
-  EXPECT_EQ(status, 2);
-  EXPECT_TRUE(contains(dir_campaign, "is a directory")) << dir_campaign;
+TEST_F(CliTest, BadOutputAndCampaignPathsAreOneLineErrorsNamingThem) {
+  const CliResult no_dir = run(
+      "sim --no-plots --out /dev/null/x --set bench.duration_s=1 --set bench.settle_time_s=0.5");
+  EXPECT_EQ(no_dir.status, 2);
+  EXPECT_TRUE(contains(no_dir.err, "--out /dev/null/x")) << no_dir.err;
+  EXPECT_EQ(line_count(no_dir.err), 1u) << no_dir.err;
+  const CliResult dir_campaign = run("sim --no-plots --campaign '" + dir_.string() + "'");
+  EXPECT_EQ(dir_campaign.status, 2);
+  EXPECT_TRUE(contains(dir_campaign.err, "is a directory")) << dir_campaign.err;
+  EXPECT_EQ(line_count(dir_campaign.err), 1u) << dir_campaign.err;
 }
 
 }  // namespace

@@ -74,4 +74,8 @@ Eigen::MatrixXd closed_loop_matrix(const AttitudeControllerConfig& config, int a
 SampledDataReport analyze_sampled_data(const AttitudeControllerConfig& config,
                                        const SampledDataOptions& options);
 
+/// The analysis at config.rate_hz alone (no rate search): what a run at that rate will face.
+SampledDataReport analyze_at_configured_rate(const AttitudeControllerConfig& config,
+                                             SampledDataOptions options);
+
 }  // namespace hilbench::controller

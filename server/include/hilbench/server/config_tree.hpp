@@ -43,6 +43,8 @@ class ConfigTree {
   /// Merges the leaves of an already-parsed map node (a campaign's "set:" block, whose keys may
   /// themselves be dotted), prefixing nothing.
   void merge_node(const YAML::Node& map, const std::string& file);
+  /// Takes every entry of another tree, overriding equal keys (sources kept).
+  void merge_tree(const ConfigTree& other);
   /// Applies "key=value" from the command line; the value is parsed as YAML ("[1, 2, 3]" works).
   void apply_assignment(const std::string& assignment, const std::string& origin = "--set");
 
