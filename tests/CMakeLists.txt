@@ -30,6 +30,8 @@ if(TARGET server_tests)
   add_dependencies(server_tests hilbench)
   target_compile_definitions(server_tests PRIVATE HILBENCH_EXECUTABLE="$<TARGET_FILE:hilbench>")
 endif()
+# Campaign results: the SQLite store (crash safety with a SIGKILLed child), JUnit XML, reports.
+hilbench_test_suite(campaign_tests campaign hilbench_server)
 
 hilbench_test_suite(integration_tests integration hilbench_server)
 target_link_options(integration_tests PRIVATE "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc")
