@@ -46,7 +46,13 @@ EscNode::EscNode(const EscNodeConfig& config, Transport& transport, bool can_fd)
   armed_ = config.arming_gate == ArmingGate::kNone;
 }
 
+void EscNode::set_faults(const EscFaults& faults, std::int64_t now_ns) {
+  if (faults.stuck && !faults_.stuck) stuck_command_ = command(now_ns);
+  faults_ = faults;
+}
+
 void EscNode::accept(const CanFrame& frame, std::int64_t now_ns) {
+  if (faults_.silent) return;  // a dead node hears nothing
   const ReceivedTransfer* t = core_.accept(frame, now_ns);
   if (t == nullptr) return;
   const std::uint16_t dtid = t->header.data_type_id;
@@ -100,6 +106,7 @@ void EscNode::accept(const CanFrame& frame, std::int64_t now_ns) {
 }
 
 int EscNode::command(std::int64_t now_ns) {
+  if (faults_.stuck) return stuck_command_;
   if (!has_command_) return 0;
   if (config_.command_timeout_s > 0.0 && !timed_out_ &&
       static_cast<double>(now_ns - last_command_ns_) > config_.command_timeout_s * 1e9) {
@@ -110,8 +117,10 @@ int EscNode::command(std::int64_t now_ns) {
 }
 
 void EscNode::poll(std::int64_t now_ns, const EscTelemetry& telemetry) {
+  if (faults_.silent) return;
   core_.poll(now_ns);
   if (due(now_ns, next_status_ns_, config_.status_rate_hz)) {
+    if (faults_.report_errors) ++error_count_;
     esc::Status status;
     status.error_count = error_count_;
     status.voltage = static_cast<float>(telemetry.voltage_v);

@@ -114,6 +114,16 @@ struct TimingBaselineOptions {
   bool require_target = false;  ///< exit status 3 when the target is missed
 };
 
+/// `hilbench campaign validate|list|show|run` (campaign_command.cpp).
+struct CampaignOptions {
+  std::string file;  ///< the campaign file (list: a directory, default CONFIG/campaigns)
+  std::vector<std::string> bench_ids;
+  bool lockstep = false;
+  std::string out_dir;  ///< "" = runs/campaign-<name>-<UTC time>
+  double bench_wait_s = 20.0;
+  bool no_plots = false;
+};
+
 int run_sim_command(const CommonOptions& common, const SimOptions& options);
 int run_analyze_command(const CommonOptions& common, const AnalyzeOptions& options);
 int run_config_command(const CommonOptions& common, const ConfigOptions& options);
@@ -127,6 +137,10 @@ int run_can_bridge_command(const CanBridgeOptions& options);
 int run_serve_command(const CommonOptions& common, const ServeOptions& options);
 int run_run_command(const CommonOptions& common, const RunOptions& options);
 int run_monitor_command(const CommonOptions& common, const MonitorOptions& options);
+int run_campaign_validate_command(const CommonOptions& common, const CampaignOptions& options);
+int run_campaign_list_command(const CommonOptions& common, const CampaignOptions& options);
+int run_campaign_show_command(const CommonOptions& common, const CampaignOptions& options);
+int run_campaign_run_command(const CommonOptions& common, const CampaignOptions& options);
 int run_timing_report_command(const TimingReportOptions& options);
 int run_timing_baseline_command(const CommonOptions& common, const TimingBaselineOptions& options);
 

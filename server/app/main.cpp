@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   CanBridgeOptions bridge;
   TimingReportOptions timing_report;
   TimingBaselineOptions timing_baseline;
+  CampaignOptions campaign;
 
   auto add_common = [&common](CLI::App* cmd) {
     cmd->add_option("--config-dir", common.config_dir,
@@ -139,6 +140,37 @@ int main(int argc, char** argv) {
       "--profiles", monitor.profiles_file,
       "Fast DDS XML profiles file (default: dds.profiles_file of the configuration)");
 
+  CLI::App* campaign_cmd =
+      app.add_subcommand("campaign", "scripted HIL campaigns on real-time benches over DDS");
+  campaign_cmd->require_subcommand(1);
+  CLI::App* campaign_validate_cmd =
+      campaign_cmd->add_subcommand("validate", "check a campaign file completely, run nothing");
+  CLI::App* campaign_list_cmd = campaign_cmd->add_subcommand(
+      "list", "the campaigns of a directory (default CONFIG/campaigns)");
+  CLI::App* campaign_show_cmd =
+      campaign_cmd->add_subcommand("show", "a campaign's runs, steps, faults and checks");
+  CLI::App* campaign_run_cmd = campaign_cmd->add_subcommand(
+      "run", "run a campaign on benches over DDS; exit 1 when a check fails, 3 on a run error");
+  for (CLI::App* cmd : {campaign_validate_cmd, campaign_show_cmd, campaign_run_cmd}) {
+    add_common(cmd);
+    add_overlay(cmd);
+    cmd->add_option("FILE", campaign.file, "campaign file, e.g. config/campaigns/hover.yaml")
+        ->required();
+  }
+  add_common(campaign_list_cmd);
+  campaign_list_cmd->add_option("DIR", campaign.file, "directory of campaign files");
+  campaign_run_cmd->add_option("--bench", campaign.bench_ids,
+                               "run on this bench ID (repeatable; default: every bench heard)");
+  campaign_run_cmd->add_flag("--lockstep", campaign.lockstep, "lockstep benches (not built yet)");
+  campaign_run_cmd->add_option("--out", campaign.out_dir,
+                               "output directory (default runs/campaign-NAME-UTC)");
+  campaign_run_cmd
+      ->add_option("--bench-wait", campaign.bench_wait_s,
+                   "seconds to wait for the benches to announce themselves")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 3600.0));
+  campaign_run_cmd->add_flag("--no-plots", campaign.no_plots, "do not plot each run");
+
   CLI::App* can_cmd = app.add_subcommand("can", "CAN bus tools");
   can_cmd->require_subcommand(1);
   CLI::App* dump_cmd = can_cmd->add_subcommand(
@@ -205,11 +237,11 @@ int main(int argc, char** argv) {
     const bool help = first == "-h" || first == "--help";
     if (!help && first != "sim" && first != "analyze" && first != "config" && first != "vehicle" &&
         first != "can" && first != "run" && first != "serve" && first != "monitor" &&
-        first != "timing") {
+        first != "timing" && first != "campaign") {
       std::fprintf(
           stderr,
           "hilbench: error: %s '%s': expected a subcommand: run, serve, monitor, sim, analyze, "
-          "config, vehicle, can or timing\n",
+          "config, vehicle, can, timing or campaign\n",
           first.rfind('-', 0) == 0 ? "unknown option" : "unknown subcommand", first.c_str());
       return 2;
     }
@@ -234,6 +266,10 @@ int main(int argc, char** argv) {
     if (run_cmd->parsed()) return run_run_command(common, run);
     if (serve_cmd->parsed()) return run_serve_command(common, serve);
     if (monitor_cmd->parsed()) return run_monitor_command(common, monitor);
+    if (campaign_validate_cmd->parsed()) return run_campaign_validate_command(common, campaign);
+    if (campaign_list_cmd->parsed()) return run_campaign_list_command(common, campaign);
+    if (campaign_show_cmd->parsed()) return run_campaign_show_command(common, campaign);
+    if (campaign_run_cmd->parsed()) return run_campaign_run_command(common, campaign);
     if (timing_report_cmd->parsed()) return run_timing_report_command(timing_report);
     if (timing_baseline_cmd->parsed()) return run_timing_baseline_command(common, timing_baseline);
     if (busload_cmd->parsed()) return run_can_busload_command(busload);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "hilbench/server/fault_state.hpp"
 #include "vehicle_simulation.hpp"
 
 namespace hilbench::server {
@@ -19,7 +20,11 @@ constexpr const char* kKindNames[] = {"RESET",
                                       "RESUME",
                                       "START_RECORDING",
                                       "STOP_RECORDING",
-                                      "SHUTDOWN"};
+                                      "SHUTDOWN",
+                                      "INJECT_FAULT",
+                                      "CLEAR_FAULT",
+                                      "SET_PARAMETER",
+                                      "SET_REFERENCE_PROGRAM"};
 constexpr int kKindCount = static_cast<int>(sizeof kKindNames / sizeof kKindNames[0]);
 
 CommandReply answer(CommandResultCode result, std::string message) {
@@ -27,6 +32,15 @@ CommandReply answer(CommandResultCode result, std::string message) {
   r.result = result;
   r.message = std::move(message);
   return r;
+}
+
+std::string fault_names() {
+  std::string names;
+  for (const FaultInfo& f : fault_catalog()) {
+    if (!names.empty()) names += ", ";
+    names += f.name;
+  }
+  return names;
 }
 
 std::string number_text(double v) {
@@ -42,9 +56,128 @@ const char* command_kind_name(int kind) {
   return kind >= 0 && kind < kKindCount ? kKindNames[kind] : "UNKNOWN";
 }
 
+bool fault_implemented(FaultKind kind) {
+  switch (kind) {
+    case FaultKind::kBabblingNode:
+    case FaultKind::kBusLoad:
+    case FaultKind::kFcRestart:
+    case FaultKind::kFcOverrun:
+      return false;
+    default:
+      return true;
+  }
+}
+
+CommandReply CommandHandler::inject_fault(const CommandRequest& r) {
+  const std::optional<FaultKind> kind = fault_kind_from_name(r.name);
+  if (!kind) {
+    return answer(CommandResultCode::kInvalid,
+                  "INJECT_FAULT: no fault named '" + r.name + "'; the faults: " + fault_names());
+  }
+  const FaultInfo& info = fault_info(*kind);
+  const std::string wrong = check_fault_parameters(*kind, r.values);
+  if (!wrong.empty()) return answer(CommandResultCode::kInvalid, "INJECT_FAULT: " + wrong);
+  BenchCommand c;
+  c.id = r.id;
+  c.kind = BenchCommandKind::kInjectFault;
+  c.fault.kind = *kind;
+  c.fault.values = r.values;
+  if (info.takes_target) {
+    const std::string bad = check_fault_target(r.text);
+    if (!bad.empty()) {
+      return answer(CommandResultCode::kInvalid,
+                    "INJECT_FAULT: " + std::string(info.name) + ": " + bad);
+    }
+    c.fault.target = *parse_fault_target(r.text);
+  }
+  if (!fault_implemented(*kind)) {
+    return answer(CommandResultCode::kRefused,
+                  "INJECT_FAULT: " + std::string(info.name) + ": not implemented yet");
+  }
+  return to_realtime(c, "INJECT_FAULT");
+}
+
+bool bench_may_set(const std::string& key) {
+  static const char* kPrefixes[] = {"vehicle.", "sensors.", "disturbance.", "perturbation.",
+                                    "bench.seed"};
+  for (const char* p : kPrefixes) {
+    if (key.rfind(p, 0) == 0) return true;
+  }
+  return false;
+}
+
+CommandReply CommandHandler::set_parameter(const CommandRequest& r) {
+  if (r.name.empty()) {
+    // Back to the configuration the bench started with: a campaign run starts from it.
+    const std::vector<std::string> none;
+    ConfigTree restored = initial_tree_;
+    std::swap(tree_, restored);
+    CommandReply reply = change_model(r, "", none);
+    if (!reply.pending) std::swap(tree_, restored);
+    return reply;
+  }
+  if (r.name.find('=') != std::string::npos || !bench_may_set(r.name)) {
+    return answer(CommandResultCode::kInvalid,
+                  "SET_PARAMETER: '" + r.name +
+                      "' is not a key of the bench's model (vehicle.*, sensors.*, disturbance.*, "
+                      "perturbation.*, bench.seed); the flight controller's keys are set where "
+                      "it is started");
+  }
+  return change_model(r, r.name + "=" + (r.text.empty() ? number_text(r.values[0]) : r.text), {});
+}
+
+CommandReply CommandHandler::set_reference_program(const CommandRequest& r) {
+  BenchCommand c;
+  c.id = r.id;
+  c.kind = BenchCommandKind::kSetReferenceProgram;
+  try {
+    c.reference = decode_step_reference(r.text);
+  } catch (const std::invalid_argument& e) {
+    return answer(CommandResultCode::kInvalid, std::string("SET_REFERENCE_PROGRAM: ") + e.what());
+  }
+  const double limits[] = {config_.can.rc_max_tilt_deg, config_.can.rc_max_tilt_deg,
+                           config_.can.rc_max_yaw_deg};
+  const char* axes[] = {"pitch", "roll", "yaw"};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const ReferenceShape& s = c.reference.axes[a];
+    double peak = std::abs(s.offset_deg) + std::abs(s.amplitude_deg);
+    for (std::size_t i = 0; i < s.script_points; ++i)
+      peak = std::max(peak, std::abs(s.script_deg[i]));
+    if (peak > limits[a]) {
+      return answer(CommandResultCode::kInvalid, std::string("SET_REFERENCE_PROGRAM: ") + axes[a] +
+                                                     " reaches " + number_text(peak) +
+                                                     " deg, beyond the stick range +/-" +
+                                                     number_text(limits[a]) + " deg");
+    }
+  }
+  if (c.reference.altitude_m > 500.0) {
+    return answer(CommandResultCode::kInvalid, "SET_REFERENCE_PROGRAM: altitude " +
+                                                   number_text(c.reference.altitude_m) +
+                                                   " m is beyond 500 m");
+  }
+  return to_realtime(c, "SET_REFERENCE_PROGRAM");
+}
+
+CommandReply CommandHandler::clear_fault(const CommandRequest& r) {
+  BenchCommand c;
+  c.id = r.id;
+  c.kind = BenchCommandKind::kClearFault;
+  if (r.name == "all") {
+    c.fault.all = true;
+  } else if (const std::optional<FaultKind> kind = fault_kind_from_name(r.name)) {
+    c.fault.kind = *kind;
+  } else {
+    return answer(CommandResultCode::kInvalid,
+                  "CLEAR_FAULT: name '" + r.name +
+                      "' is not \"all\" nor a fault; the faults: " + fault_names());
+  }
+  return to_realtime(c, "CLEAR_FAULT");
+}
+
 CommandHandler::CommandHandler(ConfigTree tree, const BenchConfig& config, RealtimeBench& bench,
                                BenchPump& pump, RecordingSettings recording)
     : tree_(std::move(tree)),
+      initial_tree_(tree_),
       config_(config),
       bench_(bench),
       pump_(pump),
@@ -68,7 +201,7 @@ CommandReply CommandHandler::change_model(const CommandRequest& request,
   BenchConfig next_config;
   try {
     const std::string origin = "command " + std::to_string(request.id) + " (" + what + ")";
-    next.apply_assignment(assignment, origin);
+    if (!assignment.empty()) next.apply_assignment(assignment, origin);
     for (const std::string& a : more) next.apply_assignment(a, origin);
     next_config = build_bench_config(next);
   } catch (const std::exception& e) {
@@ -205,6 +338,14 @@ CommandReply CommandHandler::handle(const CommandRequest& r) {
     case CommandKindCode::kShutdown:
       c.kind = BenchCommandKind::kShutdown;
       return to_realtime(c, what);
+    case CommandKindCode::kInjectFault:
+      return inject_fault(r);
+    case CommandKindCode::kClearFault:
+      return clear_fault(r);
+    case CommandKindCode::kSetParameter:
+      return set_parameter(r);
+    case CommandKindCode::kSetReferenceProgram:
+      return set_reference_program(r);
   }
   return answer(CommandResultCode::kInvalid, "unhandled command");
 }

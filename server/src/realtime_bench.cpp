@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <numeric>
 
+#include "fault_transport.hpp"
 #include "frame_tap.hpp"
 #include "hilbench/can/transfer/can_id.hpp"
 #include "hilbench/can/transport/clock.hpp"
 #include "hilbench/controller/axes.hpp"
 #include "hilbench/controller/euler.hpp"
 #include "hilbench/dsdl/hilbench/debug/LatencyTag.hpp"
+#include "hilbench/server/fault_state.hpp"
 #include "hilbench/server/vehicle_bus_side.hpp"
 #include "run_recorder.hpp"
 #include "vehicle_simulation.hpp"
@@ -37,13 +39,17 @@ std::array<double, 3> arr3(const V& v) {
 /// and the ESC nodes' commands drive the rotors.
 struct RealtimeBench::LoopPort final : plant::FlightControllerPort {
   LoopPort(RealtimeBench& b) : bench(b) {}
-  void on_imu_sample(const plant::ImuSample& sample) override {
+  void on_imu_sample(const plant::ImuSample& truth_sample) override {
+    plant::ImuSample sample = truth_sample;
+    if (!bench.faults_->apply_imu(sample)) return;  // imu_silent
     last_imu = sample;
     bench.side_->publish_imu(sample, to_ns(sample.time_s));
     bench.imu_sent_ns_ = can::monotonic_ns();
     bench.matcher_.on_imu_sent(to_ns(sample.time_s), can::realtime_ns());
   }
-  void on_mag_sample(double time_s, const Eigen::Vector3d& field) override {
+  void on_mag_sample(double time_s, const Eigen::Vector3d& truth_field) override {
+    Eigen::Vector3d field = truth_field;
+    bench.faults_->apply_mag(field);
     bench.side_->publish_mag(field, to_ns(time_s));
   }
   void on_physics_tick(double time_s, const plant::PlantState& truth,
@@ -52,6 +58,9 @@ struct RealtimeBench::LoopPort final : plant::FlightControllerPort {
     const bool controller_tick = bench.state_.tick % bench.controller_divider_ == 0;
     bench.side_->before_controller(time_s, now_ns, truth, actuators, controller_tick);
     actuators.esc_command = bench.side_->esc_commands(now_ns);
+    for (int k = 0; k < kFaultMotorCount; ++k) {
+      actuators.rotor_health[static_cast<std::size_t>(k)] = bench.faults_->rotor_health(k);
+    }
   }
   RealtimeBench& bench;
   plant::ImuSample last_imu{};
@@ -72,7 +81,9 @@ RealtimeBench::RealtimeBench(const BenchConfig& config, boost::asio::io_context&
   tap_ = std::make_unique<FrameTap>(transport, options.tap_frames ? &frames_ : nullptr);
   initial_simulation_ = std::make_unique<VehicleSimulation>(config);
   simulation_ = initial_simulation_.get();
-  side_ = std::make_unique<VehicleBusSide>(config, simulation_->plant, *tap_);
+  faults_ = std::make_unique<FaultState>(config.seed);
+  fault_link_ = std::make_unique<FaultTransport>(*tap_, *faults_);
+  side_ = std::make_unique<VehicleBusSide>(config, simulation_->plant, *fault_link_);
   port_ = std::make_unique<LoopPort>(*this);
   state_ = simulation_->initial_state(config);
   held_ = state_.plant;
@@ -94,7 +105,7 @@ RealtimeBench::~RealtimeBench() {
 }
 
 void RealtimeBench::start() {
-  tap_->start([this](const can::CanFrame& frame) {
+  fault_link_->start([this](const can::CanFrame& frame) {
     ++rx_frames_;
     // The CAN ID is decoded once for the flight controller's watch and the receive delay.
     can::TransferHeader h;
@@ -125,7 +136,7 @@ void RealtimeBench::start() {
   if (can::encode_can_id(status, probe, id) == can::TransferError::kOk) {
     filters.push_back({id, 0x00FFFFFFu, true});
   }
-  tap_->set_filters(filters);  // in the kernel on SocketCAN
+  fault_link_->set_filters(filters);  // in the kernel on SocketCAN
 }
 
 bool RealtimeBench::install_simulation(std::unique_ptr<VehicleSimulation> simulation) {
@@ -183,6 +194,10 @@ void RealtimeBench::apply(const BenchCommand& c) {
       on_stand_ = true;
       paused_ = false;
       metrics_ = {};
+      if (faults_->clear_all()) {
+        sync_esc_faults();
+        emit_event(EventSeverity::kInfo, "fault_cleared", "all faults cleared by RESET");
+      }
       if (program.mode() == ReferenceMode::kMission) {
         const bool armed = program.armed_switch();
         program = ReferenceProgram::mission(program.mission_points(), now_s);
@@ -207,6 +222,15 @@ void RealtimeBench::apply(const BenchCommand& c) {
       std::snprintf(text, sizeof text,
                     "holding pitch %.2f, roll %.2f, yaw %.2f deg at %.2f m from t = %.3f s",
                     c.values[0], c.values[1], c.values[2], c.values[3], now_s);
+      reply(c.id, true, text);
+      return;
+    }
+    case BenchCommandKind::kSetReferenceProgram: {
+      const bool armed = program.armed_switch();
+      const double altitude_m = program.at(config_, now_s).altitude_m;
+      program = ReferenceProgram::step_program(c.reference, now_s, altitude_m);
+      program.set_armed(armed);
+      std::snprintf(text, sizeof text, "step references from t = %.6f s", now_s);
       reply(c.id, true, text);
       return;
     }
@@ -240,11 +264,42 @@ void RealtimeBench::apply(const BenchCommand& c) {
       shutdown_.store(true, std::memory_order_release);
       reply(c.id, true, "shutting down");
       return;
+    case BenchCommandKind::kInjectFault:
+    case BenchCommandKind::kClearFault:
+      apply_fault(c);
+      return;
     case BenchCommandKind::kStartRecording:
     case BenchCommandKind::kStopRecording:
       break;
   }
   reply(c.id, false, "not a real-time command");
+}
+
+void RealtimeBench::sync_esc_faults() {
+  for (int k = 0; k < can::kVehicleEscCount; ++k) {
+    const EscFaultFlags f = faults_->esc_flags(k);
+    side_->set_esc_faults(k, {f.silent, f.stuck, f.report_errors}, now_ns());
+  }
+}
+
+void RealtimeBench::apply_fault(const BenchCommand& c) {
+  char text[160];
+  if (c.kind == BenchCommandKind::kInjectFault) {
+    faults_->inject(c.fault, now_ns());
+    sync_esc_faults();
+    FaultState::describe(c.fault, text, sizeof text);
+    emit_event(EventSeverity::kWarning, "fault_injected", text);
+    reply(c.id, true, text);
+    return;
+  }
+  const std::string_view name =
+      c.fault.all ? std::string_view("all faults") : fault_info(c.fault.kind).name;
+  const bool was = c.fault.all ? faults_->clear_all() : faults_->clear(c.fault.kind);
+  sync_esc_faults();
+  std::snprintf(text, sizeof text, "%.*s %s", static_cast<int>(name.size()), name.data(),
+                was ? "cleared" : "was not active");
+  if (was) emit_event(EventSeverity::kInfo, "fault_cleared", text);
+  reply(c.id, true, text);
 }
 
 std::int64_t RealtimeBench::now_ns() const {
@@ -389,8 +444,12 @@ void RealtimeBench::record_telemetry() {
 void RealtimeBench::tick(const plant::TickTiming& timing) {
   const std::int64_t began_ns = can::monotonic_ns();
   adopt_pending_simulation();
+  if (faults_->advance(now_ns())) {
+    emit_event(EventSeverity::kInfo, "fault_cleared", "bus_off: the nodes are back on the bus");
+  }
   BenchCommand command;
   for (int i = 0; i < kCommandsPerTick && commands_.try_pop(command); ++i) apply(command);
+  fault_link_->release_due(now_ns());
 
   const plant::LockstepLoop& loop = simulation_->loop;
   const double period_s = loop.physics_period_s();

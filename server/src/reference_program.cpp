@@ -75,6 +75,16 @@ ReferenceProgram ReferenceProgram::mission(const Mission& mission, double start_
   return p;
 }
 
+ReferenceProgram ReferenceProgram::step_program(const StepReference& reference, double start_time_s,
+                                                double previous_altitude_m) {
+  ReferenceProgram p;
+  p.mode_ = ReferenceMode::kStepProgram;
+  p.step_ = reference;
+  p.start_s_ = start_time_s;
+  p.hold_altitude_m_ = reference.altitude_m >= 0.0 ? reference.altitude_m : previous_altitude_m;
+  return p;
+}
+
 PilotSetpoint ReferenceProgram::at(const BenchConfig& config, double time_s) const {
   PilotSetpoint s;
   s.armed = armed_;
@@ -87,6 +97,16 @@ PilotSetpoint ReferenceProgram::at(const BenchConfig& config, double time_s) con
       for (int i = 0; i < 3; ++i) s.attitude.angle_rad[i] = kRadPerDeg * hold_deg_[i];
       s.altitude_m = hold_altitude_m_;
       break;
+    case ReferenceMode::kStepProgram: {
+      const double t = std::max(0.0, time_s - start_s_);
+      for (int i = 0; i < 3; ++i) {
+        const ShapeValue v = evaluate(step_.axes[static_cast<std::size_t>(i)], t);
+        s.attitude.angle_rad[i] = kRadPerDeg * v.value_deg;
+        s.attitude.rate_rad_s[i] = kRadPerDeg * v.rate_deg_s;
+      }
+      s.altitude_m = hold_altitude_m_;
+      break;
+    }
     case ReferenceMode::kMission: {
       const double t = std::max(0.0, time_s - start_s_);
       std::size_t k = 0;

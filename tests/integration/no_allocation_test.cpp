@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "common/counting_allocator.hpp"
+#include "hilbench/server/fault_state.hpp"
 #include "integration_helpers.hpp"
 #include "server/realtime_bench_harness.hpp"
 
@@ -162,6 +163,89 @@ TEST(NoAllocation, RealtimeBenchTickDoesNotAllocateAfterAWarmUp) {
   EXPECT_EQ(harness->bench().telemetry_dropped(), 0u);
   EXPECT_EQ(harness->bench().frames_dropped(), 0u);
   EXPECT_EQ(harness->bench().timing_dropped(), 0u);
+}
+
+// Every implemented fault active at once (sensor, ESC, plant and all the CAN frame faults on
+// every frame, the delay ring filling and emptying, a bus-off and its recovery), injected and
+// cleared inside the measured windows: the ticks still allocate nothing.
+std::vector<BenchCommand> fault_commands() {
+  struct Spec {
+    const char* name;
+    std::array<double, 6> values;
+    const char* target;
+  };
+  const Spec specs[] = {
+      {"motor_loss", {2, 0.5}, ""},
+      {"motor_stuck", {3}, ""},
+      {"esc_error", {4}, ""},
+      {"esc_silent", {5}, ""},
+      {"imu_frozen", {}, ""},
+      {"imu_bias", {0.01, 0, 0, 0, 0, 0.1}, ""},
+      {"imu_noise", {0.01, 0.1}, ""},
+      {"gyro_saturation", {5}, ""},
+      {"mag_disturbance", {0.1, 0, 0}, ""},
+      {"can_drop", {0.1}, "all"},
+      {"can_delay", {5, 0.5}, "all"},
+      {"can_duplicate", {0.2}, "all"},
+      {"can_corrupt", {0.1}, "uavcan.equipment.esc.Status"},
+      {"bus_off", {0.02}, ""},
+  };
+  std::vector<BenchCommand> out;
+  for (const Spec& s : specs) {
+    BenchCommand c;
+    c.kind = BenchCommandKind::kInjectFault;
+    c.fault.kind = *fault_kind_from_name(s.name);
+    c.fault.values = s.values;
+    if (fault_info(c.fault.kind).takes_target) c.fault.target = *parse_fault_target(s.target);
+    out.push_back(c);
+  }
+  return out;
+}
+
+long run_with_faults(testing::InprocBench& harness, const std::vector<BenchCommand>& injects,
+                     std::uint64_t ticks, std::uint32_t& id) {
+  const long before = hilbench::testing::allocation_count();
+  for (std::uint64_t i = 0; i < ticks; ++i) {
+    if (i == 0 || i == ticks / 2) {
+      for (BenchCommand c : injects) {
+        c.id = ++id;
+        EXPECT_TRUE(harness.bench().commands().try_push(c));
+      }
+    }
+    if (i == ticks / 4 || i == 3 * ticks / 4) {
+      BenchCommand clear;
+      clear.id = ++id;
+      clear.kind = BenchCommandKind::kClearFault;
+      clear.fault.kind = FaultKind::kImuFrozen;
+      EXPECT_TRUE(harness.bench().commands().try_push(clear));
+      clear.id = ++id;
+      clear.fault.kind = FaultKind::kEscSilent;
+      EXPECT_TRUE(harness.bench().commands().try_push(clear));
+    }
+    harness.tick();
+  }
+  return hilbench::testing::allocation_count() - before;
+}
+
+TEST(NoAllocation, RealtimeBenchTickWithFaultsActiveDoesNotAllocate) {
+  const BenchConfig config = build_bench_config(load_config_dir(testing::kConfigDir));
+  auto harness = std::make_unique<testing::InprocBench>(config, RealtimeBenchOptions{}, true);
+  const std::vector<BenchCommand> injects = fault_commands();
+  const std::uint64_t second = harness->ticks_per_second();
+  std::uint32_t id = 0;
+  harness->ticks(2 * second);
+  run_with_faults(*harness, injects, 2 * second, id);  // warm-up: every fault path once
+  const std::size_t outcomes_before = harness->outcome_count();
+  const std::size_t events_before = harness->event_count();
+  const long short_window = run_with_faults(*harness, injects, 2 * second, id);
+  const long long_window = run_with_faults(*harness, injects, 6 * second, id);
+  EXPECT_EQ(short_window, 0) << "allocations in 2 s of ticks with faults";
+  EXPECT_EQ(long_window, 0) << "allocations in 6 s of ticks with faults";
+  EXPECT_EQ(harness->outcome_count() - outcomes_before, 2 * (2 * injects.size() + 4));
+  EXPECT_GT(harness->event_count(), events_before) << "fault events were emitted";
+  for (std::size_t i = outcomes_before; i < harness->outcome_count(); ++i) {
+    EXPECT_TRUE(harness->outcome(i).done) << text_of(harness->outcome(i).message);
+  }
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "hilbench/dds_types/Command.h"
 #include "realtime_bench_harness.hpp"
 #include "server_test_support.hpp"
 
@@ -152,7 +153,14 @@ TEST_F(CommandHandlerTest, CommandKindNamesFollowCommandIdl) {
   EXPECT_STREQ(command_kind_name(static_cast<int>(CommandKindCode::kSetPerturbation)),
                "SET_PERTURBATION");
   EXPECT_STREQ(command_kind_name(static_cast<int>(CommandKindCode::kShutdown)), "SHUTDOWN");
-  EXPECT_STREQ(command_kind_name(12), "UNKNOWN");
+  EXPECT_EQ(static_cast<int>(CommandKindCode::kInjectFault),
+            static_cast<int>(hilbench::COMMAND_INJECT_FAULT));
+  EXPECT_EQ(static_cast<int>(CommandKindCode::kSetParameter),
+            static_cast<int>(hilbench::COMMAND_SET_PARAMETER));
+  EXPECT_STREQ(command_kind_name(static_cast<int>(hilbench::COMMAND_SET_REFERENCE_PROGRAM)),
+               "SET_REFERENCE_PROGRAM");
+  EXPECT_STREQ(command_kind_name(static_cast<int>(hilbench::COMMAND_SET_REFERENCE_PROGRAM) + 1),
+               "UNKNOWN");
   EXPECT_STREQ(command_kind_name(-1), "UNKNOWN");
 }
 
@@ -263,7 +271,7 @@ TEST_F(CommandHandlerTest, AModelChangeIsInstalledAndASecondOneIsRefusedUntilAdo
 }
 
 TEST_F(CommandHandlerTest, UnknownKindsAreInvalid) {
-  for (const int kind : {-1, 12, 99}) {
+  for (const int kind : {-1, static_cast<int>(hilbench::COMMAND_SET_REFERENCE_PROGRAM) + 1, 99}) {
     expect_invalid(send_kind(kind), {"unknown command kind " + std::to_string(kind)});
   }
   EXPECT_TRUE(queue_empty());
@@ -546,6 +554,94 @@ TEST_F(CommandHandlerTest, ShutdownIsRequestedByTheRealtimeSide) {
   const CommandOutcome* o = harness_->outcome_of(last_id_);
   ASSERT_NE(o, nullptr);
   EXPECT_TRUE(o->done);
+}
+
+}  // namespace
+}  // namespace hilbench::server
+
+// --- campaign commands: SET_PARAMETER, SET_REFERENCE_PROGRAM ----------------------------------
+
+namespace hilbench::server {
+namespace {
+
+TEST_F(CommandHandlerTest, SetParameterOfTheModelInstallsIt) {
+  expect_pending(send(CommandKindCode::kSetParameter, {1.1}, "perturbation.mass_scale"));
+  EXPECT_EQ(next_queued().kind, BenchCommandKind::kSetModel);
+  harness_->tick();
+  expect_pending(send(CommandKindCode::kSetParameter, {7}, "bench.seed"));
+  EXPECT_EQ(next_queued().kind, BenchCommandKind::kSetModel);
+}
+
+TEST_F(CommandHandlerTest, SetParameterOutsideTheModelIsInvalidNamingTheKey) {
+  expect_invalid(send(CommandKindCode::kSetParameter, {}, "controller.mode", "lqr"),
+                 {"controller.mode", "not a key of the bench's model"});
+  expect_invalid(send(CommandKindCode::kSetParameter, {1}, "perturbation.no_such_key"),
+                 {"perturbation.no_such_key"});
+  expect_invalid(send(CommandKindCode::kSetParameter, {1}, "perturbation.mass_scale=2"),
+                 {"not a key"});
+  EXPECT_TRUE(queue_empty());
+}
+
+TEST_F(CommandHandlerTest, SetParameterWithoutANameGoesBackToTheStartupConfiguration) {
+  expect_pending(send(CommandKindCode::kSetParameter, {1.5}, "perturbation.mass_scale"));
+  (void)next_queued();
+  harness_->tick();
+  auto mass_scale = [&] {
+    const ConfigEntry* e = handler_->tree().find("perturbation.mass_scale");
+    return e == nullptr ? std::string("(startup default)") : e->value.Scalar();
+  };
+  EXPECT_EQ(mass_scale(), "1.5");
+  const std::string startup = [&] {
+    const ConfigEntry* e = tree_.find("perturbation.mass_scale");
+    return e == nullptr ? std::string("(startup default)") : e->value.Scalar();
+  }();
+  expect_pending(send(CommandKindCode::kSetParameter));
+  EXPECT_EQ(next_queued().kind, BenchCommandKind::kSetModel);
+  EXPECT_EQ(mass_scale(), startup);
+  harness_->tick();
+  expect_pending(send(CommandKindCode::kSetParameter));  // a restore of a restore is fine
+}
+
+TEST_F(CommandHandlerTest, SetReferenceProgramQueuesTheDecodedReferences) {
+  expect_pending(send(CommandKindCode::kSetReferenceProgram, {}, "",
+                      "step:0,5,0.5;sine:0,2,1,0;hold:-3;alt=2.5"));
+  const BenchCommand q = next_queued();
+  EXPECT_EQ(q.kind, BenchCommandKind::kSetReferenceProgram);
+  EXPECT_EQ(q.reference.axes[0].kind, ShapeKind::kStep);
+  EXPECT_DOUBLE_EQ(q.reference.axes[0].amplitude_deg, 5.0);
+  EXPECT_EQ(q.reference.axes[1].kind, ShapeKind::kSine);
+  EXPECT_DOUBLE_EQ(q.reference.axes[2].offset_deg, -3.0);
+  EXPECT_DOUBLE_EQ(q.reference.altitude_m, 2.5);
+}
+
+TEST_F(CommandHandlerTest, SetReferenceProgramRefusesBadTextAndAnglesBeyondTheSticks) {
+  expect_invalid(send(CommandKindCode::kSetReferenceProgram, {}, "", "hold:0;alt=1"),
+                 {"SET_REFERENCE_PROGRAM", "parts"});
+  const double beyond = config_.can.rc_max_tilt_deg + 1.0;
+  expect_invalid(send(CommandKindCode::kSetReferenceProgram, {}, "",
+                      "hold:0;step:0," + std::to_string(beyond) + ",1;hold:0;alt=-1"),
+                 {"roll reaches", "stick range"});
+  EXPECT_TRUE(queue_empty());
+}
+
+TEST_F(CommandHandlerTest, AStepProgramIsFlownFromTheTickThatAppliesIt) {
+  ASSERT_TRUE(fly_off_the_stand());
+  expect_pending(
+      send(CommandKindCode::kSetReferenceProgram, {}, "", "step:0,4,0.5;hold:0;hold:0;alt=-1"));
+  const double altitude_before = harness_->telemetry().altitude_reference_m;
+  harness_->tick();  // applies it
+  const double start_s = harness_->telemetry().sim_ns * 1e-9;
+  double before = 99, after = -99;
+  for (std::uint64_t i = 0; i < ticks_of(1.0); ++i) {
+    harness_->tick();
+    const TelemetrySample& t = harness_->telemetry();
+    const double since = t.sim_ns * 1e-9 - start_s;
+    if (since < 0.45) before = std::min(before, std::abs(t.reference_deg[0]));
+    if (since > 0.6) after = t.reference_deg[0];
+    EXPECT_NEAR(t.altitude_reference_m, altitude_before, 1e-9);  // alt=-1: unchanged
+  }
+  EXPECT_LT(before, 0.1);
+  EXPECT_NEAR(after, 4.0, 0.1);  // the sticks quantize to 1 us (~0.06 deg)
 }
 
 }  // namespace

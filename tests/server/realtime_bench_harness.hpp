@@ -93,6 +93,10 @@ class InprocBench {
   std::int64_t closed_loop_min_ns() const { return closed_loop_min_ns_; }
   std::int64_t closed_loop_max_ns() const { return closed_loop_max_ns_; }
   const BenchEvent& last_event() const { return last_event_; }
+  /// The first kMaxEvents events, in order.
+  static constexpr std::size_t kMaxEvents = 256;
+  std::size_t event_count() const { return event_log_count_; }
+  const BenchEvent& event(std::size_t i) const { return event_log_[i]; }
   std::size_t outcome_count() const { return outcome_count_; }
   const CommandOutcome& outcome(std::size_t i) const { return outcomes_[i]; }
   /// The outcome of command id, nullptr when none came back.
@@ -126,6 +130,7 @@ class InprocBench {
     while (bench_->events().try_pop(e)) {
       last_event_ = e;
       ++events_;
+      if (event_log_count_ < kMaxEvents) event_log_[event_log_count_++] = e;
     }
     CommandOutcome o;
     while (bench_->outcomes().try_pop(o)) {
@@ -150,6 +155,8 @@ class InprocBench {
   std::uint64_t closed_loops_ = 0;
   std::int64_t closed_loop_min_ns_ = 0, closed_loop_max_ns_ = 0;
   BenchEvent last_event_{};
+  std::array<BenchEvent, kMaxEvents> event_log_{};
+  std::size_t event_log_count_ = 0;
   std::array<CommandOutcome, kMaxOutcomes> outcomes_{};
   std::size_t outcome_count_ = 0;
 };

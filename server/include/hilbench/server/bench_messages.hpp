@@ -9,6 +9,8 @@
 #include <string_view>
 
 #include "hilbench/can/can_frame.hpp"
+#include "hilbench/server/fault_command.hpp"
+#include "hilbench/server/reference_shape.hpp"
 
 namespace hilbench::server {
 
@@ -36,6 +38,9 @@ enum class BenchCommandKind : std::uint8_t {
   kStartRecording,  ///< handled outside the real-time thread
   kStopRecording,   ///< handled outside the real-time thread
   kShutdown,
+  kInjectFault,          ///< fault: kind, values, target (fault_state.hpp says what each does)
+  kClearFault,           ///< fault: kind, or all
+  kSetReferenceProgram,  ///< reference: one campaign step's references, timed from this tick
 };
 
 /// A command that passed validation, for the real-time thread.
@@ -44,6 +49,8 @@ struct BenchCommand {
   BenchCommandKind kind = BenchCommandKind::kReset;
   std::array<double, 4> values{};
   int profile = 0;
+  FaultCommand fault{};
+  StepReference reference{};
 };
 
 struct CommandOutcome {

@@ -18,6 +18,12 @@
 //   SET_PERTURBATION  name a key under perturbation. (e.g. "effectiveness_delta.yaw",
 //                     "mass_scale"), values[0] its value, checked as the config file would be
 //   START_RECORDING   text empty: the bench records into recording.dir (paths are the bench's)
+//   INJECT_FAULT      name a fault of fault_catalog.hpp, values its parameters in catalogue order
+//                     (check_fault_parameters), text a CAN fault's target (check_fault_target:
+//                     "all", "id:0x...", a data type's full name); INVALID with the catalogue's
+//                     message when one is wrong, REFUSED "not implemented yet" for the faults
+//                     this bench cannot inject yet (fault_implemented())
+//   CLEAR_FAULT       name a fault's name or "all"
 // A model change builds a new plant/disturbance model here and hands it to the real-time thread.
 #include <array>
 #include <cstdint>
@@ -26,6 +32,7 @@
 #include "hilbench/server/bench_config.hpp"
 #include "hilbench/server/bench_pump.hpp"
 #include "hilbench/server/config_tree.hpp"
+#include "hilbench/server/fault_catalog.hpp"
 #include "hilbench/server/realtime_bench.hpp"
 
 namespace hilbench::server {
@@ -44,8 +51,17 @@ enum class CommandKindCode : int {
   kStartRecording,
   kStopRecording,
   kShutdown,
+  kInjectFault,
+  kClearFault,
+  kSetParameter,
+  kSetReferenceProgram,
 };
+/// The prefixes of the keys SET_PARAMETER may change: the bench's own model (the flight
+/// controller's configuration is its process's, out of the bench's reach).
+bool bench_may_set(const std::string& key);
 const char* command_kind_name(int kind);
+/// False for the catalogue's faults this bench does not inject yet (INJECT_FAULT refuses them).
+bool fault_implemented(FaultKind kind);
 
 struct CommandRequest {
   std::uint32_t id = 0;  ///< the bench's own sequence number (front ends map their IDs)
@@ -78,13 +94,20 @@ class CommandHandler {
   CommandHandler(ConfigTree tree, const BenchConfig& config, RealtimeBench& bench, BenchPump& pump,
                  RecordingSettings recording);
   CommandReply handle(const CommandRequest& request);
+  /// The configuration the bench's model is built from now.
+  const ConfigTree& tree() const { return tree_; }
 
  private:
   CommandReply change_model(const CommandRequest& request, const std::string& assignment_a,
                             const std::vector<std::string>& more);
   CommandReply to_realtime(const BenchCommand& command, const std::string& what);
+  CommandReply inject_fault(const CommandRequest& request);
+  CommandReply clear_fault(const CommandRequest& request);
+  CommandReply set_parameter(const CommandRequest& request);
+  CommandReply set_reference_program(const CommandRequest& request);
 
   ConfigTree tree_;
+  const ConfigTree initial_tree_;  ///< as the bench started: SET_PARAMETER with no name
   const BenchConfig& config_;
   RealtimeBench& bench_;
   BenchPump& pump_;

@@ -7,6 +7,7 @@
 // queues (plant::SpscQueue):
 //
 //   in   commands()   BenchCommand, one producer (the command thread), at most 4 applied per tick
+//        (INJECT_FAULT / CLEAR_FAULT: fault_state.hpp, applied from the tick that pops them)
 //        install_simulation()  a new model (perturbations/disturbances), built off the real-time
 //                     thread; adopted at the next tick boundary, the state kept (Drake style:
 //                     the system objects are immutable, the state lives apart)
@@ -48,6 +49,8 @@ namespace hilbench::server {
 struct VehicleSimulation;
 class VehicleBusSide;
 class FrameTap;
+class FaultState;
+class FaultTransport;
 
 struct RealtimeBenchOptions {
   bool tap_frames = true;  ///< copy every frame into frames() (CAN log, bus statistics)
@@ -110,6 +113,9 @@ class RealtimeBench {
   // -- after the real-time thread stopped
   const BenchFlightMetrics& metrics() const { return metrics_; }
   const VehicleBusSide& bus_side() const { return *side_; }
+  /// The loop's state (plant, actuators): after the real-time thread stopped, or between ticks.
+  const plant::LockstepState& loop_state() const { return state_; }
+  const FaultState& faults() const { return *faults_; }
   std::uint64_t ticks() const { return ticks_; }
   std::uint64_t rx_frames() const { return rx_frames_; }
   /// Items the full output queues refused (the consumer fell behind).
@@ -123,6 +129,9 @@ class RealtimeBench {
  private:
   struct LoopPort;
   void apply(const BenchCommand& command);
+  void apply_fault(const BenchCommand& command);
+  /// Hands the ESC faults of FaultState to the ESC nodes.
+  void sync_esc_faults();
   void adopt_pending_simulation();
   void emit_event(EventSeverity severity, const char* code, const char* message);
   void reply(std::uint32_t id, bool done, const char* message);
@@ -139,7 +148,9 @@ class RealtimeBench {
   const BenchConfig& config_;
   boost::asio::io_context& io_;
   RealtimeBenchOptions options_;
-  std::unique_ptr<FrameTap> tap_;  ///< the transport the nodes use (tapped or not)
+  std::unique_ptr<FrameTap> tap_;  ///< the bench's transport, tapped or not
+  std::unique_ptr<FaultState> faults_;
+  std::unique_ptr<FaultTransport> fault_link_;  ///< in front of tap_: the transport the nodes use
   // Models: the initial one is owned here for the bench's life; installed ones are owned
   // through these pointers (pending: handed over, not adopted yet; retired: replaced, to be
   // freed by the command thread). At most one of each at a time (install refuses otherwise).

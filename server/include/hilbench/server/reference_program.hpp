@@ -4,6 +4,8 @@
 //                   and the configured altitude (a take-off ramp on ground starts)
 //   hold            angles and altitude set by a command (hilbench serve: SET_REFERENCE)
 //   mission         a timed list of set-points, counted from the moment the mission started
+//   step program    one campaign step's references (reference_shape.hpp), timed from the
+//                   moment it started; its altitude, or the altitude the pilot had before
 // plus the arm switch, which the bench's ARM/DISARM commands move.
 //
 // Mission semantics, waypoints w_0..w_{n-1} with increasing times t_k (t_0 = 0):
@@ -19,6 +21,7 @@
 
 #include "hilbench/controller/attitude_controller.hpp"
 #include "hilbench/server/bench_config.hpp"
+#include "hilbench/server/reference_shape.hpp"
 
 namespace hilbench::server {
 
@@ -49,7 +52,7 @@ struct Mission {
 /// while the vehicle accelerates sideways (hexa-fc's Mahony filter does; see the README).
 Mission default_mission(double hover_altitude_m = 2.0, double step_deg = 5.0);
 
-enum class ReferenceMode { kConfigSignals, kHold, kMission };
+enum class ReferenceMode { kConfigSignals, kHold, kMission, kStepProgram };
 
 struct PilotSetpoint {
   controller::AttitudeReference attitude{};
@@ -65,6 +68,9 @@ class ReferenceProgram {
   ReferenceProgram() = default;
   static ReferenceProgram hold(std::array<double, 3> angle_deg, double altitude_m);
   static ReferenceProgram mission(const Mission& mission, double start_time_s);
+  /// reference's altitude, or previous_altitude_m where it has none (altitude_m < 0).
+  static ReferenceProgram step_program(const StepReference& reference, double start_time_s,
+                                       double previous_altitude_m);
 
   ReferenceMode mode() const { return mode_; }
   /// The set-point at bench time time_s (arm switch as set by set_armed(), AND-ed with the
@@ -83,6 +89,7 @@ class ReferenceProgram {
   std::array<double, 3> hold_deg_{};
   double hold_altitude_m_ = 0.0;
   Mission mission_{};
+  StepReference step_{};
   double start_s_ = 0.0;
   bool armed_ = true;
 };

@@ -53,6 +53,10 @@ class VehicleBusSide {
   /// The throttle stick of the last RC frame, 0..1.
   double throttle_fraction() const { return throttle_fraction_; }
   bool esc_timed_out(int k) const { return nodes_.esc(k).timed_out(); }
+  /// Injected ESC faults (fault_state.hpp), in effect at once.
+  void set_esc_faults(int k, const can::EscFaults& faults, std::int64_t now_ns) {
+    nodes_.esc(k).set_faults(faults, now_ns);
+  }
   double battery_voltage_v() const { return power_reading_.voltage_v; }
   double battery_current_a() const { return power_reading_.current_a; }
 

@@ -10,6 +10,10 @@
 //     stops it again.
 //   - esc.Status at status_rate_hz and esc.StatusExtended at status_extended_rate_hz (0 = off)
 //     with the telemetry the plant side supplies (rpm, voltage, current, temperature in K).
+//   - injected faults (EscFaults, set by the bench): silent (sends nothing, not even NodeStatus,
+//     and ignores every frame; the command timeout then stops the motor), stuck (applies the
+//     command it applied when the fault came, whatever it is sent, timeout or not) and
+//     report_errors (error_count + 1 at every esc.Status; it never goes down again).
 // Everything the node does happens in accept()/poll(); no allocation after construction.
 #include <cstdint>
 #include <optional>
@@ -40,6 +44,13 @@ struct EscTelemetry {
   double power_rating_pct = 0.0;  ///< 0..100: command / full scale
 };
 
+/// Faults a bench injects into this ESC (all off: a healthy ESC).
+struct EscFaults {
+  bool silent = false;
+  bool stuck = false;
+  bool report_errors = false;
+};
+
 struct EscCounters {
   std::uint64_t commands = 0;             ///< RawCommand transfers that carried our index
   std::uint64_t commands_not_for_us = 0;  ///< RawCommand shorter than our index + 1
@@ -59,6 +70,10 @@ class EscNode {
   int command(std::int64_t now_ns);
   /// True while the command timeout holds the motor stopped (until the next RawCommand).
   bool timed_out() const { return timed_out_; }
+  /// Takes effect at once; a stuck fault holds command(now_ns) as it is now.
+  void set_faults(const EscFaults& faults, std::int64_t now_ns);
+  const EscFaults& faults() const { return faults_; }
+  std::uint32_t error_count() const { return error_count_; }
 
   const EscCounters& counters() const { return counters_; }
   const NodeCore& core() const { return core_; }
@@ -74,6 +89,8 @@ class EscNode {
   bool timed_out_ = false;
   bool armed_ = false;
   std::uint32_t error_count_ = 0;
+  EscFaults faults_{};
+  int stuck_command_ = 0;
   std::int64_t next_status_ns_ = 0;
   std::int64_t next_extended_ns_ = 0;
 };

@@ -53,6 +53,7 @@ class VehicleNodes {
   AhrsNode& ahrs() { return ahrs_; }
   RcReceiverNode& rc() { return rc_; }
   const EscNode& esc(int k) const { return escs_[static_cast<std::size_t>(k)]; }
+  EscNode& esc(int k) { return escs_[static_cast<std::size_t>(k)]; }
   const VehicleNodesConfig& config() const { return config_; }
 
  private:

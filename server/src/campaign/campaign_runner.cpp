@@ -1,0 +1,416 @@
+#include "hilbench/server/campaign/campaign_runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "hilbench/dds_types/Command.h"
+#include "hilbench/server/campaign/campaign_report.hpp"
+#include "hilbench/server/campaign/checks.hpp"
+#include "hilbench/server/campaign/junit_xml.hpp"
+#include "hilbench/server/campaign/results_store.hpp"
+#include "hilbench/server/campaign/sha256_file.hpp"
+#include "hilbench/server/command_handler.hpp"
+#include "hilbench/server/utc_time.hpp"
+
+namespace hilbench::server::campaign {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr const char* kAxes[] = {"pitch", "roll", "yaw"};
+
+void flatten(const YAML::Node& node, const std::string& prefix,
+             std::vector<std::pair<std::string, std::string>>& out) {
+  if (node.IsMap()) {
+    for (const auto& item : node) {
+      flatten(item.second,
+              prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar(), out);
+    }
+  } else if (node.IsScalar()) {
+    out.emplace_back(prefix, node.Scalar());
+  } else if (node.IsSequence()) {
+    std::string text = "[";
+    for (std::size_t i = 0; i < node.size(); ++i) text += (i ? "," : "") + node[i].Scalar();
+    out.emplace_back(prefix, text + "]");
+  }
+}
+
+/// A bench that stopped announcing itself or answering: its run goes back to the queue.
+struct BenchLost : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+/// The run cannot go on (a command refused, the flight controller not arming): kError.
+struct RunError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class RunExecution {
+ public:
+  RunExecution(const CampaignSpec& campaign, const RunPlan& plan, BenchClient& client,
+               const RunnerOptions& options, std::string bench,
+               const std::function<void(const std::string&)>& progress)
+      : campaign_(campaign),
+        plan_(plan),
+        client_(client),
+        options_(options),
+        bench_(std::move(bench)),
+        progress_(progress) {}
+
+  /// Carries the run out and judges it; BenchLost when the bench went away.
+  RunResult execute(RunResult r);
+
+ private:
+  CommandAnswer must(int kind, const std::string& what, const std::string& name = {},
+                     const std::array<double, 6>& values = {}, const std::string& text = {});
+  void alive() const;
+  void sleep_until(Clock::time_point t) const;
+
+  const CampaignSpec& campaign_;
+  const RunPlan& plan_;
+  BenchClient& client_;
+  const RunnerOptions& options_;
+  std::string bench_;
+  const std::function<void(const std::string&)>& progress_;
+};
+
+void RunExecution::alive() const {
+  const std::optional<BenchAnnouncement> b = client_.bench(bench_);
+  if (!b || b->heard_ago_s > options_.bench_lost_s) {
+    throw BenchLost("bench " + bench_ + " not heard for " +
+                    std::to_string(b ? b->heard_ago_s : options_.bench_lost_s) + " s");
+  }
+}
+
+void RunExecution::sleep_until(Clock::time_point t) const {
+  while (Clock::now() < t) {
+    alive();
+    std::this_thread::sleep_for(
+        std::min<Clock::duration>(t - Clock::now(), std::chrono::milliseconds(50)));
+  }
+}
+
+CommandAnswer RunExecution::must(int kind, const std::string& what, const std::string& name,
+                                 const std::array<double, 6>& values, const std::string& text) {
+  const CommandAnswer a =
+      client_.command(bench_, kind, name, values, text, options_.command_timeout_s);
+  if (!a.answered) {
+    alive();  // throws when the bench is gone
+    throw BenchLost(what + ": " + a.message);
+  }
+  if (!a.accepted) throw RunError(what + " refused by bench " + bench_ + ": " + a.message);
+  return a;
+}
+
+RunResult RunExecution::execute(RunResult r) {
+  const RunSpec& run = *plan_.spec;
+  client_.start_capture(bench_);
+  must(hilbench::COMMAND_RESET, "RESET");
+  must(hilbench::COMMAND_CLEAR_FAULT, "CLEAR_FAULT all", "all");
+  must(hilbench::COMMAND_SET_PARAMETER, "SET_PARAMETER (the bench's startup configuration)");
+  for (const auto& [key, value] : run_parameters(campaign_, plan_)) {
+    std::array<double, 6> v{};
+    char* end = nullptr;
+    v[0] = std::strtod(value.c_str(), &end);
+    const bool numeric = !value.empty() && *end == '\0';
+    must(hilbench::COMMAND_SET_PARAMETER, "SET_PARAMETER " + key + "=" + value, key, v,
+         numeric ? std::string() : value);
+  }
+  const CommandAnswer armed = must(hilbench::COMMAND_ARM, "ARM");
+  // The flight controller takes over once it sees the arm switch: wait for its armed report.
+  const auto arm_deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(options_.arm_timeout_s));
+  while (true) {
+    const RunTelemetry t = client_.capture(bench_);
+    const bool fc_armed = std::any_of(
+        t.attitude.begin(), t.attitude.end(),
+        [&](const AttitudeSample& s) { return s.t_s >= armed.bench_time_s && s.fc_armed; });
+    if (fc_armed) break;
+    if (Clock::now() > arm_deadline) {
+      throw RunError("the flight controller did not report armed within " +
+                     std::to_string(options_.arm_timeout_s) + " s of ARM (is it running on bench " +
+                     bench_ + "'s bus?)");
+    }
+    alive();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  sleep_until(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(options_.settle_s)));
+
+  std::vector<StepTiming> timings;
+  for (const StepSpec& step : run.steps) {
+    progress_("step " + step.name);
+    for (const auto& [axis, d] : step.disturbance) {
+      must(hilbench::COMMAND_SET_DISTURBANCE, "SET_DISTURBANCE " + std::string(kAxes[axis]),
+           kAxes[axis], {d.amplitude_rad_s2, d.frequency_rad_s, d.phase_rad});
+    }
+    for (const auto& [key, value] : step.perturbation) {
+      must(hilbench::COMMAND_SET_PERTURBATION, "SET_PERTURBATION " + key, key, {value});
+    }
+    const CommandAnswer started =
+        must(hilbench::COMMAND_SET_REFERENCE_PROGRAM, "SET_REFERENCE_PROGRAM of step " + step.name,
+             {}, {}, encode_step_reference(step.reference));
+    const Clock::time_point wall_start = Clock::now();
+    StepTiming timing;
+    // The bench names the tick that applied the references ("... from t = <s> s"); the ack's
+    // stamp, a little later, stands in for it when a bench does not.
+    timing.start_s = started.bench_time_s;
+    if (const std::size_t at = started.message.find("from t = "); at != std::string::npos) {
+      timing.start_s = std::strtod(started.message.c_str() + at + 9, nullptr);
+    }
+    // Fault actions in time order: inject at at_s, clear after duration_s.
+    struct Action {
+      double at_s;
+      bool inject;
+      const FaultSpec* fault;
+    };
+    std::vector<Action> actions;
+    for (const FaultSpec& f : step.faults) {
+      actions.push_back({f.at_s, true, &f});
+      if (f.duration_s) actions.push_back({f.at_s + *f.duration_s, false, &f});
+    }
+    std::stable_sort(actions.begin(), actions.end(),
+                     [](const Action& a, const Action& b) { return a.at_s < b.at_s; });
+    for (const Action& a : actions) {
+      if (a.at_s >= step.duration_s) continue;  // cleared with the run
+      sleep_until(wall_start + std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(a.at_s)));
+      const std::string name(fault_info(a.fault->kind).name);
+      if (a.inject) {
+        must(hilbench::COMMAND_INJECT_FAULT, "INJECT_FAULT " + name, name, a.fault->values,
+             a.fault->target);
+      } else {
+        must(hilbench::COMMAND_CLEAR_FAULT, "CLEAR_FAULT " + name, name);
+      }
+    }
+    sleep_until(wall_start + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(step.duration_s)));
+    for (const FaultSpec& f : step.faults) {
+      const std::optional<double> at = client_.event_time(
+          bench_, "fault_injected", std::string(fault_info(f.kind).name), timing.start_s);
+      timing.fault_at_s.push_back(at ? *at : -1.0);
+    }
+    timings.push_back(timing);
+  }
+  // The last samples are on their way (best effort, a few ms): wait a little before judging.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const RunTelemetry telemetry = client_.capture(bench_);
+  client_.stop_capture(bench_);
+  // Leave the bench disarmed and clean; failures here do not change the verdict.
+  (void)client_.command(bench_, hilbench::COMMAND_CLEAR_FAULT, "all");
+  (void)client_.command(bench_, hilbench::COMMAND_DISARM);
+
+  bool all = true;
+  for (std::size_t i = 0; i < run.steps.size(); ++i) {
+    std::vector<CheckVerdict> verdicts;
+    r.steps.push_back(evaluate_step(run.steps[i], timings[i], telemetry, verdicts));
+    for (CheckVerdict& v : verdicts) {
+      all = all && v.passed;
+      r.checks.push_back(std::move(v));
+    }
+  }
+  const fs::path folder = fs::path(options_.out_dir) / r.run_folder;
+  fs::create_directories(folder);
+  write_telemetry_csv((folder / "telemetry.csv").string(), telemetry);
+  if (options_.after_run) options_.after_run(fs::absolute(folder).string());
+  r.status = all ? RunStatus::kPassed : RunStatus::kFailed;
+  return r;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> run_parameters(const CampaignSpec& campaign,
+                                                                const RunPlan& plan) {
+  std::vector<std::pair<std::string, std::string>> out;
+  flatten(campaign.defaults, "", out);
+  flatten(plan.spec->set, "", out);
+  for (const std::string& a : plan.assignments) {
+    const std::size_t eq = a.find('=');
+    out.emplace_back(a.substr(0, eq), a.substr(eq + 1));
+  }
+  const bool seeded =
+      std::any_of(out.begin(), out.end(), [](const auto& kv) { return kv.first == "bench.seed"; });
+  if (!seeded) out.emplace_back("bench.seed", std::to_string(plan.seed));
+  // Keys that do not change the bench's model (the run's duration, its settle time) are the
+  // runner's, not the bench's: bench.duration_s is the sum of the steps here.
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [](const auto& kv) {
+                             return kv.first == "bench.duration_s" ||
+                                    kv.first == "bench.settle_time_s";
+                           }),
+            out.end());
+  return out;
+}
+
+std::vector<std::string> keys_a_bench_cannot_set(const CampaignSpec& campaign) {
+  std::vector<std::string> bad;
+  for (const RunPlan& plan : expand_runs(campaign)) {
+    if (plan.sweep_index > 0) continue;  // every member of a sweep sets the same keys
+    for (const auto& [key, value] : run_parameters(campaign, plan)) {
+      if (!bench_may_set(key)) {
+        bad.push_back("run '" + plan.spec->name + "' (" + plan.spec->place.describe() +
+                      "): " + key +
+                      " is not the bench's model (a running bench changes only vehicle.*, "
+                      "sensors.*, disturbance.*, perturbation.* and bench.seed; start the "
+                      "flight controller and the bench with it instead)");
+      }
+    }
+    if (plan.spec->steps.empty()) {
+      bad.push_back("run '" + plan.spec->name + "' (" + plan.spec->place.describe() +
+                    "): has no steps (a run without steps is for hilbench sim, in lockstep)");
+    }
+  }
+  return bad;
+}
+
+CampaignRunner::CampaignRunner(const CampaignSpec& campaign, BenchClient& client,
+                               RunnerOptions options)
+    : campaign_(campaign), client_(client), options_(std::move(options)) {}
+
+CampaignResult CampaignRunner::run() {
+  const std::vector<RunPlan> plans = expand_runs(campaign_);
+  fs::create_directories(options_.out_dir);
+
+  // The benches: as given, each of which must be heard; or every bench heard.
+  std::vector<std::string> benches = options_.bench_ids;
+  if (benches.empty()) {
+    if (!client_.wait_for_bench("", options_.bench_wait_s)) {
+      throw std::runtime_error("no bench heard on DDS domain within " +
+                               std::to_string(options_.bench_wait_s) +
+                               " s (is hilbench serve running?)");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the others' next heartbeat
+    for (const BenchAnnouncement& b : client_.benches()) benches.push_back(b.bench_id);
+  } else {
+    for (const std::string& id : benches) {
+      if (!client_.wait_for_bench(id, options_.bench_wait_s)) {
+        throw std::runtime_error("bench '" + id + "' not heard on the DDS domain within " +
+                                 std::to_string(options_.bench_wait_s) + " s");
+      }
+    }
+  }
+
+  CampaignResult header;
+  header.campaign = campaign_.name;
+  header.file = campaign_.file;
+  header.file_sha256 = sha256_file_hex(campaign_.file);
+  header.started_utc = utc_now("%Y-%m-%dT%H:%M:%SZ");
+  const std::string store_path = (fs::path(options_.out_dir) / "campaign.sqlite").string();
+  ResultsStore store = ResultsStore::create(store_path, header);
+
+  std::mutex mutex;  // guards queue, results, store, done
+  std::deque<std::size_t> queue;
+  for (std::size_t i = 0; i < plans.size(); ++i) queue.push_back(i);
+  std::vector<RunResult> results(plans.size());
+  std::vector<bool> finished(plans.size(), false);
+  std::size_t done = 0;
+
+  auto report = [&](const RunResult& r, const std::string& what) {
+    if (!options_.on_progress) return;
+    RunnerProgress p;
+    p.runs_done = done;
+    p.runs_total = plans.size();
+    p.run_id = r.run_id;
+    p.bench_id = r.bench_id;
+    p.what = what;
+    options_.on_progress(p);
+  };
+
+  auto worker = [&](const std::string& bench) {
+    while (true) {
+      std::size_t index = 0;
+      RunResult r;
+      {
+        std::lock_guard lock(mutex);
+        if (queue.empty()) break;
+        index = queue.front();
+        queue.pop_front();
+        const RunPlan& plan = plans[index];
+        r = results[index];  // keeps the notes of an earlier attempt
+        r.run_id = plan.run_id;
+        r.base_run = plan.spec->name;
+        r.sweep_index = plan.sweep_index;
+        r.seed = plan.seed;
+        r.parameters = plan.parameters;
+        r.bench_id = bench;
+        r.mode = "realtime";
+        r.run_folder = "runs/" + plan.run_id;
+        r.status = RunStatus::kRunning;
+        r.started_unix_s =
+            std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+                .count();
+        r.steps.clear();
+        r.checks.clear();
+        store.mark_running(r);
+        report(r, "started");
+      }
+      const auto t0 = Clock::now();
+      const std::function<void(const std::string&)> step_progress = [&](const std::string& w) {
+        std::lock_guard lock(mutex);
+        report(r, w);
+      };
+      RunExecution exec(campaign_, plans[index], client_, options_, bench, step_progress);
+      bool lost = false;
+      try {
+        r = exec.execute(r);
+      } catch (const BenchLost& e) {
+        lost = true;
+        client_.stop_capture(bench);
+        r.notes.push_back("re-queued: bench " + bench + " lost during the run (" + e.what() + ")");
+      } catch (const std::exception& e) {
+        client_.stop_capture(bench);
+        r.status = RunStatus::kError;
+        r.error = e.what();
+      }
+      r.duration_wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      std::lock_guard lock(mutex);
+      if (lost) {
+        results[index] = r;
+        store.add_note(r.run_id, r.notes.back());
+        queue.push_front(index);
+        report(r, "re-queued (" + r.notes.back() + ")");
+        break;  // this bench takes no more runs
+      }
+      results[index] = r;
+      finished[index] = true;
+      ++done;
+      store.record_run(r);
+      report(r, run_status_name(r.status));
+    }
+  };
+
+  std::vector<std::thread> threads;
+  for (const std::string& b : benches) threads.emplace_back(worker, b);
+  for (std::thread& t : threads) t.join();
+
+  CampaignResult result = header;
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    if (!finished[i]) {
+      RunResult& r = results[i];
+      r.run_id = plans[i].run_id;
+      r.base_run = plans[i].spec->name;
+      r.sweep_index = plans[i].sweep_index;
+      r.seed = plans[i].seed;
+      r.parameters = plans[i].parameters;
+      r.status = RunStatus::kError;
+      r.error = "no bench left to run it (every bench was lost)";
+      store.record_run(r);
+    }
+    result.runs.push_back(results[i]);
+  }
+  ReportOptions ro;
+  ro.out_dir = options_.out_dir;
+  write_junit_xml((fs::path(options_.out_dir) / "junit.xml").string(), result);
+  write_markdown_report((fs::path(options_.out_dir) / "report.md").string(), result, ro);
+  write_html_report((fs::path(options_.out_dir) / "report.html").string(), result, ro);
+  return result;
+}
+
+}  // namespace hilbench::server::campaign
