@@ -178,7 +178,9 @@ int run_campaign_run_command(const CommonOptions& common, const CampaignOptions&
   }
   const std::vector<std::string> not_live = keys_a_bench_cannot_set(c);
   if (!not_live.empty()) throw std::invalid_argument(options.file + ": " + not_live.front());
-  const BenchConfig config = build_bench_config(base);
+  // The runner's own DDS settings: the configuration with the command line's --set.
+  const BenchConfig config =
+      build_bench_config(load_config(common.config_dir, common.overlays, common.assignments));
   fs::path profiles = config.dds.profiles_file;
   if (profiles.is_relative()) profiles = fs::path(common.config_dir) / profiles;
 

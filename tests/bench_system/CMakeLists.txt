@@ -9,6 +9,8 @@
 #   bench.system.serve_kill9_mcast   kill -9 hilbench serve, then hilbench run: the run folder is
 #                                    complete up to the last second, no process left behind
 #   bench.system.run_mcast           hilbench run: the default mission, its summary table, Ctrl-C
+#   bench.system.campaign_mcast      hilbench campaign run: the fault matrix passes, an impossible
+#                                    check fails with exit 1; store, JUnit, report (campaign_mcast.sh)
 #   bench.system.serve_socketcan_uml serve_mcast's checks on SocketCAN vcan0 in the UML guest
 add_executable(bench_probe bench_probe.cpp probe_link.cpp telemetry_checks.cpp command_checks.cpp
                            fc_kill_checks.cpp ${PROJECT_SOURCE_DIR}/tests/dds/asan_default_options.cpp)
@@ -29,6 +31,7 @@ bench_system_test(serve_mcast 110 serve_mcast.sh mcast:0 --overlay ${BENCH_SYSTE
 bench_system_test(fc_kill_mcast 111 fc_kill_mcast.sh mcast:0 --overlay ${BENCH_SYSTEM_HOVER})
 bench_system_test(serve_kill9_mcast 112 serve_kill9_mcast.sh mcast:0 --overlay ${BENCH_SYSTEM_HOVER})
 bench_system_test(run_mcast 113 run_mcast.sh mcast:0)
+bench_system_test(campaign_mcast 116 campaign_mcast.sh mcast:0 --overlay ${BENCH_SYSTEM_HOVER})
 
 # The serve test on real SocketCAN (vcan0) in the User-Mode Linux guest, registered where
 # tests/can/system registers its UML tests (not under ASan: its shadow memory does not fit a

@@ -75,7 +75,8 @@ TEST(Sweep, SeedsComeFromTheNamesWithoutASeed) {
   ASSERT_EQ(plans.size(), 1u);
   EXPECT_EQ(plans[0].run_id, "swept");
   EXPECT_EQ(plans[0].sweep_index, -1);
-  EXPECT_EQ(plans[0].seed, fnv1a64("demo/swept"));
+  EXPECT_EQ(plans[0].seed, fnv1a64("demo/swept") >> 11);
+  EXPECT_LT(plans[0].seed, 1ULL << 53);
   EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ULL);   // FNV-1a offset basis
   EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cULL);  // published FNV-1a-64 test vector
 }

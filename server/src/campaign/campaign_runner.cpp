@@ -114,13 +114,12 @@ RunResult RunExecution::execute(RunResult r) {
   must(hilbench::COMMAND_RESET, "RESET");
   must(hilbench::COMMAND_CLEAR_FAULT, "CLEAR_FAULT all", "all");
   must(hilbench::COMMAND_SET_PARAMETER, "SET_PARAMETER (the bench's startup configuration)");
+  // Level, at the altitude the pilot has, until the first step: not the configured signals.
+  must(hilbench::COMMAND_SET_REFERENCE_PROGRAM, "SET_REFERENCE_PROGRAM (level)", {}, {},
+       encode_step_reference(StepReference{}));
   for (const auto& [key, value] : run_parameters(campaign_, plan_)) {
-    std::array<double, 6> v{};
-    char* end = nullptr;
-    v[0] = std::strtod(value.c_str(), &end);
-    const bool numeric = !value.empty() && *end == '\0';
-    must(hilbench::COMMAND_SET_PARAMETER, "SET_PARAMETER " + key + "=" + value, key, v,
-         numeric ? std::string() : value);
+    // As written, in text: a number through a double would lose digits (seeds are integers).
+    must(hilbench::COMMAND_SET_PARAMETER, "SET_PARAMETER " + key + "=" + value, key, {}, value);
   }
   const CommandAnswer armed = must(hilbench::COMMAND_ARM, "ARM");
   // The flight controller takes over once it sees the arm switch: wait for its armed report.
@@ -253,18 +252,23 @@ std::vector<std::string> keys_a_bench_cannot_set(const CampaignSpec& campaign) {
   std::vector<std::string> bad;
   for (const RunPlan& plan : expand_runs(campaign)) {
     if (plan.sweep_index > 0) continue;  // every member of a sweep sets the same keys
+    std::string keys;
     for (const auto& [key, value] : run_parameters(campaign, plan)) {
-      if (!bench_may_set(key)) {
-        bad.push_back("run '" + plan.spec->name + "' (" + plan.spec->place.describe() +
-                      "): " + key +
-                      " is not the bench's model (a running bench changes only vehicle.*, "
-                      "sensors.*, disturbance.*, perturbation.* and bench.seed; start the "
-                      "flight controller and the bench with it instead)");
-      }
+      if (!bench_may_set(key)) keys += (keys.empty() ? "" : ", ") + key;
+    }
+    std::string why;
+    if (!keys.empty()) {
+      why = "sets " + keys +
+            ", which are not the bench's model (a running bench changes vehicle.*, sensors.*, "
+            "disturbance.*, perturbation.* and bench.seed; start the bench and the flight "
+            "controller with the others)";
     }
     if (plan.spec->steps.empty()) {
-      bad.push_back("run '" + plan.spec->name + "' (" + plan.spec->place.describe() +
-                    "): has no steps (a run without steps is for hilbench sim, in lockstep)");
+      why += std::string(why.empty() ? "" : "; ") +
+             "has no steps (a run without steps is for hilbench sim, in lockstep)";
+    }
+    if (!why.empty()) {
+      bad.push_back("run '" + plan.spec->name + "' (" + plan.spec->place.describe() + ") " + why);
     }
   }
   return bad;

@@ -50,7 +50,8 @@ std::size_t sweep_size(const SweepSpec& sweep) {
 std::vector<RunPlan> expand_runs(const CampaignSpec& campaign) {
   std::vector<RunPlan> plans;
   for (const RunSpec& run : campaign.runs) {
-    const std::uint64_t base_seed = run.seed ? *run.seed : fnv1a64(campaign.name + "/" + run.name);
+    const std::uint64_t base_seed =
+        run.seed ? *run.seed : fnv1a64(campaign.name + "/" + run.name) >> 11;
     const SweepSpec& sweep = run.sweep;
     const std::size_t n = sweep_size(sweep);
     std::mt19937_64 draw(sweep.seed);

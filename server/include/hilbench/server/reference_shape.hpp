@@ -53,7 +53,7 @@ const char* shape_kind_name(ShapeKind kind);
 /// The attitude references and altitude of one campaign step, paper order [pitch, roll, yaw].
 struct StepReference {
   std::array<ReferenceShape, 3> axes{};
-  double altitude_m = 0.0;  ///< < 0: keep the altitude the pilot had
+  double altitude_m = -1.0;  ///< < 0: keep the altitude the pilot had
 };
 
 /// A compact one-line text form, for the DDS command that loads a step's references (its text

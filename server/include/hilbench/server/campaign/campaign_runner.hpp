@@ -3,7 +3,8 @@
 // a hilbench/command, every verdict comes from the bench's DDS telemetry (bench_client.hpp).
 //
 // One run on one bench, in order:
-//   1. RESET (the vehicle back to its start, faults cleared), CLEAR_FAULT all
+//   1. RESET (the vehicle back to its start, faults cleared), CLEAR_FAULT all, SET_PARAMETER
+//      with no name (the bench's startup configuration), SET_REFERENCE_PROGRAM level
 //   2. SET_PARAMETER for every leaf of the campaign defaults, the run's set, the sweep's values
 //      and bench.seed (the run's seed), so the bench's model is the run's
 //   3. ARM, then wait for the flight controller to report itself armed and hold for settle_s

@@ -9,8 +9,9 @@
 //                std::mt19937_64 seeded with the sweep's seed (both fully specified by the
 //                C++ standard, so a seed gives the same values with any compiler)
 //
-// Seeds: a run's seed is its `seed:` or, without one, FNV-1a-64 of "<campaign>/<run>"; sweep
-// member i gets seed + i. The seed becomes the run's bench.seed (every random process of the
+// Seeds: a run's seed is its `seed:` or, without one, the top 53 bits of FNV-1a-64 of
+// "<campaign>/<run>" (53 bits: exact in a double, in JSON and in bench.seed); sweep member i
+// gets seed + i. The seed becomes the run's bench.seed (every random process of the
 // plant) unless the run sets bench.seed itself.
 #include <cstdint>
 #include <map>
