@@ -68,6 +68,8 @@ realtime:
   cpu: -1                      # pin the loop thread to this CPU; -1: no pinning
   overrun_policy: catch_up     # skip | catch_up: what follows a tick that started late
   max_catch_up_ticks: 20       # catch_up: at most this many missed ticks back to back, then re-base
+  lockstep: false              # true (serve --lockstep): bench time moves only by ADVANCE
+  lockstep_fc_wait_s: 0.5      # lockstep: wait (wall clock) at most this for the FC's answer
 
 telemetry:                     # publication rates, in bench time
   vehicle_state_rate_hz: 250   # true vehicle state; divides bench.physics_rate_hz
@@ -81,6 +83,14 @@ dds:
   bench_id: bench0             # 1..31 characters of A-Z a-z 0-9 _ -
   profiles_file: dds/profiles.xml     # relative: to the config directory
   participant_profile: hilbench_loopback   # loopback only; profiles-network.xml for a network
+  security:                    # DDS Security (docs/dds-security.md); files: scripts/make-dds-security
+    enabled: false             # true: only authenticated, permitted participants reach the bench
+    identity_ca: dds/security/ca.pem              # relative: to the config directory
+    identity_certificate: dds/security/bench0.pem
+    private_key: dds/security/bench0.key
+    permissions_ca: dds/security/ca.pem
+    governance: dds/security/governance.p7s
+    permissions: dds/security/permissions_bench0.p7s
 
 recording:
   enabled: true                # each real-time run in its own folder

@@ -68,6 +68,10 @@ set_tests_properties(paper.claim.d_vs_b.roll_minus paper.claim.d_vs_b.yaw_minus 
 # DDS: participants talk over UDP on 127.0.0.1 only (config/dds/profiles.xml); run in the
 # private network namespace scripts/test makes.
 hilbench_test_suite(dds_tests dds hilbench_dds)
+# DDS Security (docs/dds-security.md): secured participants on 127.0.0.1, certificates made by
+# scripts/make-dds-security at test time; same private network namespace.
+hilbench_test_suite(dds_security_tests dds_security hilbench_dds hilbench_server)
+target_sources(dds_security_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dds/asan_default_options.cpp)
 
 add_subdirectory(can)
 add_subdirectory(bench_system)

@@ -171,14 +171,34 @@ void NodeCore::poll(std::int64_t now_ns) {
     started_ = true;
     start_ns_ = now_ns;
   }
+  // A regular NodeStatus right behind one published on change waits for the DSDL's minimum
+  // period (it is already late then: next_status_ns_ <= now_ns keeps it due).
+  if (status_sent_ && now_ns >= last_status_ns_ && now_ns - last_status_ns_ < kMinStatusPeriodNs &&
+      now_ns >= next_status_ns_) {
+    return;
+  }
   if (!due(now_ns, next_status_ns_, kNodeStatusRateHz)) return;
+  publish_status(now_ns);
+}
+
+bool NodeCore::publish_status_now(std::int64_t now_ns) {
+  if (status_sent_ && now_ns >= last_status_ns_ && now_ns - last_status_ns_ < kMinStatusPeriodNs) {
+    return false;
+  }
+  return publish_status(now_ns);
+}
+
+bool NodeCore::publish_status(std::int64_t now_ns) {
   NodeStatus status;
   status.uptime_sec = uptime_s(now_ns);
   status.health = static_cast<std::uint8_t>(health_);
   status.mode = static_cast<std::uint8_t>(mode_);
   status.sub_mode = 0;
   status.vendor_specific_status_code = vendor_status_;
-  publish(status, identity_.node_status_priority, now_ns);
+  // Counted as sent even when the transport refused it: the next try is a period away either way.
+  status_sent_ = true;
+  last_status_ns_ = now_ns;
+  return publish(status, identity_.node_status_priority, now_ns);
 }
 
 bool NodeCore::request_node_info(std::uint8_t destination, std::int64_t now_ns) {

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "hilbench/can/transport/factory.hpp"
+#include "hilbench/server/dds_security_config.hpp"
 
 namespace hilbench::server {
 
@@ -40,7 +41,8 @@ BenchSession::BenchSession(const CommonOptions& common, const BenchSessionOption
     fs::path p = config.dds.profiles_file;
     if (p.is_relative()) p = fs::path(common.config_dir) / p;
     profiles_path = p.string();
-    dds = std::make_unique<DdsBenchBridge>(*server, config, profiles_path, options.bus);
+    dds = std::make_unique<DdsBenchBridge>(*server, config, profiles_path, options.bus,
+                                           dds_participant_options(config.dds, common.config_dir));
     server->add_observer(dds.get());
   }
 }

@@ -15,6 +15,7 @@
 #include "hilbench/server/campaign/campaign_runner.hpp"
 #include "hilbench/server/campaign/campaign_spec.hpp"
 #include "hilbench/server/campaign/sweep.hpp"
+#include "hilbench/server/dds_security_config.hpp"
 #include "hilbench/server/utc_time.hpp"
 
 namespace hilbench::server {
@@ -171,11 +172,6 @@ int run_campaign_show_command(const CommonOptions& common, const CampaignOptions
 int run_campaign_run_command(const CommonOptions& common, const CampaignOptions& options) {
   const ConfigTree base = load_config(common.config_dir, common.overlays, {});
   const CampaignSpec c = load_campaign_spec(options.file, base, common.assignments);
-  if (options.lockstep) {
-    throw std::invalid_argument(
-        "campaign run --lockstep: lockstep benches over DDS are not built yet; run the campaign "
-        "on a real-time bench (hilbench serve), or a campaign without steps with hilbench sim");
-  }
   const std::vector<std::string> not_live = keys_a_bench_cannot_set(c);
   if (!not_live.empty()) throw std::invalid_argument(options.file + ": " + not_live.front());
   // The runner's own DDS settings: the configuration with the command line's --set.
@@ -191,11 +187,13 @@ int run_campaign_run_command(const CommonOptions& common, const CampaignOptions&
   client_options.domain_id = config.dds.domain_id;
   client_options.profiles_file = profiles.string();
   client_options.participant_profile = config.dds.participant_profile;
+  client_options.participant_options = dds_participant_options(config.dds, common.config_dir);
   BenchClient client(client_options);
 
   ProgressBar bar;
   RunnerOptions ro;
   ro.bench_ids = options.bench_ids;
+  ro.lockstep = options.lockstep;
   ro.out_dir = out;
   ro.bench_wait_s = options.bench_wait_s;
   ro.on_progress = [&bar](const RunnerProgress& p) { bar.update(p); };

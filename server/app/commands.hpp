@@ -81,6 +81,7 @@ struct ServeOptions {
   bool no_record = false;
   bool no_dds = false;  ///< no DDS participant (the latency baseline without telemetry)
   std::string summary_file;
+  bool lockstep = false;  ///< realtime.lockstep=true: bench time moves only by ADVANCE
 };
 
 struct RunOptions {

@@ -127,6 +127,9 @@ int main(int argc, char** argv) {
   serve_cmd->add_flag("--no-dds", serve.no_dds,
                       "no DDS participant: no telemetry, no commands (a timing baseline)");
   serve_cmd->add_option("--summary", serve.summary_file, "write the JSON summary to FILE");
+  serve_cmd->add_flag("--lockstep", serve.lockstep,
+                      "lockstep bench: bench time moves only by ADVANCE commands, as fast as the "
+                      "CPU and the flight controller allow (realtime.lockstep=true)");
 
   CLI::App* monitor_cmd = app.add_subcommand("monitor", "watch a bench's DDS telemetry");
   add_common(monitor_cmd);
@@ -161,7 +164,7 @@ int main(int argc, char** argv) {
   campaign_list_cmd->add_option("DIR", campaign.file, "directory of campaign files");
   campaign_run_cmd->add_option("--bench", campaign.bench_ids,
                                "run on this bench ID (repeatable; default: every bench heard)");
-  campaign_run_cmd->add_flag("--lockstep", campaign.lockstep, "lockstep benches (not built yet)");
+  campaign_run_cmd->add_flag("--lockstep", campaign.lockstep, "drive lockstep benches (hilbench serve --lockstep) by ADVANCE");
   campaign_run_cmd->add_option("--out", campaign.out_dir,
                                "output directory (default runs/campaign-NAME-UTC)");
   campaign_run_cmd

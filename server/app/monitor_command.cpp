@@ -24,6 +24,7 @@
 #include "hilbench/dds_types/TimingStatisticsPubSubTypes.h"
 #include "hilbench/dds_types/VehicleStatePubSubTypes.h"
 #include "hilbench/server/bench_config.hpp"
+#include "hilbench/server/dds_security_config.hpp"
 
 namespace hilbench::server {
 namespace {
@@ -139,7 +140,8 @@ int run_monitor_command(const CommonOptions& common, const MonitorOptions& optio
   if (profiles.is_relative() && options.profiles_file.empty())
     profiles = fs::path(common.config_dir) / profiles;
   dds::DdsParticipant participant(config.dds.domain_id, profiles.string(),
-                                  config.dds.participant_profile);
+                                  config.dds.participant_profile,
+                                  dds_participant_options(config.dds, common.config_dir));
   MonitorState m;
   m.bench = options.bench_id;
   m.fixed_bench = !options.bench_id.empty();

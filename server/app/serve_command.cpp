@@ -1,7 +1,9 @@
 // `hilbench serve`: the bench server. The vehicle (plant, sensors, DroneCAN nodes) runs in real
 // time on the CAN transport; telemetry goes out over DDS and commands come in over DDS
 // (hilbench/command, answered on hilbench/command_ack); every run records into a run folder.
-// Ends on SHUTDOWN, SIGINT/SIGTERM or after --duration.
+// Ends on SHUTDOWN, SIGINT/SIGTERM or after --duration. --lockstep (realtime.lockstep): bench time
+// moves only by ADVANCE commands, as fast as the CPU and the flight controller allow
+// (docs/realtime-bench.md, "Lockstep benches").
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -18,18 +20,22 @@ void on_signal(int) { g_stop.store(true); }
 
 }  // namespace
 
-int run_serve_command(const CommonOptions& common, const ServeOptions& options) {
+int run_serve_command(const CommonOptions& common_options, const ServeOptions& options) {
+  CommonOptions common = common_options;
+  if (options.lockstep) common.assignments.push_back("realtime.lockstep=true");
   BenchSessionOptions o;
   o.bus = options.bus;
   o.bench_id = options.bench_id;
   o.record = !options.no_record;
   o.dds = !options.no_dds;
-  o.command_line = "hilbench serve --bus " + options.bus;
+  o.command_line =
+      "hilbench serve --bus " + options.bus + (options.lockstep ? " --lockstep" : "");
   BenchSession session(common, o);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::fprintf(
-      stderr, "hilbench serve: bench %s on %s, DDS %s%s\n", session.config.dds.bench_id.c_str(),
+      stderr, "hilbench serve: bench %s%s on %s, DDS %s%s\n", session.config.dds.bench_id.c_str(),
+      session.config.realtime.lockstep ? " (lockstep: bench time moves by ADVANCE)" : "",
       session.transport->name().c_str(),
       options.no_dds
           ? "off"

@@ -2,12 +2,49 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include "hilbench/can/transport/clock.hpp"
 #include "hilbench/server/bench_loop.hpp"
 #include "hilbench/server/vehicle_bus_side.hpp"
 
 namespace hilbench::server {
+namespace {
+
+/// Lockstep (realtime.lockstep): ticks back to back while an ADVANCE has bench time left (each
+/// followed by the wait for the flight controller's answer), otherwise the bench is held:
+/// commands are applied at once, every 0.5 ms, without stepping. No SCHED_FIFO: nothing here
+/// keeps a deadline, and a FIFO thread stepping back to back would starve the flight controller
+/// on a small host; memory locking and CPU pinning apply as configured.
+plant::SchedulingOutcome run_lockstep_loop(
+    RealtimeBench& bench, const BenchConfig& config, const std::atomic<bool>& stop,
+    std::uint64_t max_ticks,
+    const std::function<void(const plant::SchedulingOutcome&)>& on_scheduled) {
+  plant::RealtimeSchedulingConfig scheduling = scheduling_config(config);
+  scheduling.fifo_priority = 0;
+  plant::SchedulingOutcome outcome = plant::apply_realtime_scheduling(scheduling);
+  if (on_scheduled) on_scheduled(outcome);
+  std::uint64_t ticks = 0;
+  while (!stop.load(std::memory_order_relaxed) && !bench.shutdown_requested() &&
+         (max_ticks == 0 || ticks < max_ticks)) {
+    if (bench.advance_pending()) {
+      plant::TickTiming timing;
+      timing.tick = ticks;
+      timing.woke_ns = plant::monotonic_now_ns();
+      timing.deadline_ns = timing.woke_ns;
+      bench.tick(timing);
+      bench.wait_for_flight_controller();
+      ++ticks;
+    } else {
+      bench.hold();
+      const timespec pause{0, 500'000};
+      ::nanosleep(&pause, nullptr);
+    }
+  }
+  return outcome;
+}
+
+}  // namespace
 
 BenchServer::BenchServer(const BenchConfig& config, ConfigTree tree, boost::asio::io_context& io,
                          can::Transport& transport, RecordingSettings recording)
@@ -18,6 +55,11 @@ BenchServer::BenchServer(const BenchConfig& config, ConfigTree tree, boost::asio
       handler_(std::move(tree), config, bench_, pump_, std::move(recording)) {}
 
 BenchServer::~BenchServer() = default;
+
+double BenchServer::wall_time_s() const {
+  const std::int64_t start = started_ns_.load(std::memory_order_acquire);
+  return start == 0 ? 0.0 : static_cast<double>(can::monotonic_ns() - start) * 1e-9;
+}
 
 CommandReply BenchServer::command(const CommandRequest& request) {
   std::lock_guard lock(command_mutex_);
@@ -43,11 +85,17 @@ void BenchServer::run(const std::atomic<bool>& stop, double duration_s,
           ? static_cast<std::uint64_t>(std::llround(duration_s * config_.physics_rate_hz))
           : 0;
   const std::int64_t start_ns = can::monotonic_ns();
+  started_ns_.store(start_ns, std::memory_order_release);
   std::thread rt_thread([&] {
-    run_bench_loop(bench_, config_, stop, max_ticks, [&](const plant::SchedulingOutcome& o) {
+    const auto scheduled = [&](const plant::SchedulingOutcome& o) {
       scheduling_ = o;
       if (on_scheduled) on_scheduled(o);
-    });
+    };
+    if (config_.realtime.lockstep) {
+      run_lockstep_loop(bench_, config_, stop, max_ticks, scheduled);
+    } else {
+      run_bench_loop(bench_, config_, stop, max_ticks, scheduled);
+    }
   });
   rt_thread.join();
   wall_s_ = static_cast<double>(can::monotonic_ns() - start_ns) * 1e-9;
@@ -94,6 +142,7 @@ nlohmann::json BenchServer::summary() const {
   return {
       {"simulated_s", static_cast<double>(bench_.ticks()) * period_s},
       {"wall_s", wall_s_},
+      {"mode", config_.realtime.lockstep ? "lockstep" : "realtime"},
       {"flight_controller_seen_at_s", m.flight_controller_seen_at_s},
       {"flight_s", static_cast<double>(m.flight_ticks) * period_s},
       {"max_abs_error_deg",
@@ -114,6 +163,10 @@ nlohmann::json BenchServer::summary() const {
         {"types", types}}},
       {"telemetry_dropped", bench_.telemetry_dropped()},
       {"run_folder", last_folder_},
+      {"lockstep",
+       {{"enabled", config_.realtime.lockstep},
+        {"fc_waits", bench_.lockstep_fc_waits()},
+        {"fc_timeouts", bench_.lockstep_fc_timeouts()}}},
   };
 }
 

@@ -24,7 +24,8 @@ constexpr const char* kKindNames[] = {"RESET",
                                       "INJECT_FAULT",
                                       "CLEAR_FAULT",
                                       "SET_PARAMETER",
-                                      "SET_REFERENCE_PROGRAM"};
+                                      "SET_REFERENCE_PROGRAM",
+                                      "ADVANCE"};
 constexpr int kKindCount = static_cast<int>(sizeof kKindNames / sizeof kKindNames[0]);
 
 CommandReply answer(CommandResultCode result, std::string message) {
@@ -56,17 +57,9 @@ const char* command_kind_name(int kind) {
   return kind >= 0 && kind < kKindCount ? kKindNames[kind] : "UNKNOWN";
 }
 
-bool fault_implemented(FaultKind kind) {
-  switch (kind) {
-    case FaultKind::kBabblingNode:
-    case FaultKind::kBusLoad:
-    case FaultKind::kFcRestart:
-    case FaultKind::kFcOverrun:
-      return false;
-    default:
-      return true;
-  }
-}
+// Every kind is real now. A new kind starts here as false (INJECT_FAULT answers REFUSED "not
+// implemented yet") until the bench can do it.
+bool fault_implemented(FaultKind /*kind*/) { return true; }
 
 CommandReply CommandHandler::inject_fault(const CommandRequest& r) {
   const std::optional<FaultKind> kind = fault_kind_from_name(r.name);
@@ -346,6 +339,20 @@ CommandReply CommandHandler::handle(const CommandRequest& r) {
       return set_parameter(r);
     case CommandKindCode::kSetReferenceProgram:
       return set_reference_program(r);
+    case CommandKindCode::kAdvance: {
+      const double seconds = r.values[0];
+      if (!std::isfinite(seconds) || seconds <= 0.0 || seconds > 3600.0) {
+        return answer(CommandResultCode::kInvalid, "ADVANCE: values[0] = " + number_text(seconds) +
+                                                       " s is outside (0, 3600] s");
+      }
+      if (!config_.realtime.lockstep) {
+        return answer(CommandResultCode::kRefused,
+                      "ADVANCE: this bench runs in real time (serve --lockstep for lockstep)");
+      }
+      c.kind = BenchCommandKind::kAdvance;
+      c.values[0] = seconds;
+      return to_realtime(c, what);
+    }
   }
   return answer(CommandResultCode::kInvalid, "unhandled command");
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "hilbench/controller/axes.hpp"
 
@@ -564,6 +565,14 @@ std::vector<Field> make_fields() {
       "catch_up: at most this many missed ticks run back to back, then the schedule re-bases",
       [](BenchConfig& c, long v) { c.realtime.max_catch_up_ticks = static_cast<int>(v); },
       [](const BenchConfig& c) { return static_cast<long>(c.realtime.max_catch_up_ticks); }));
+  f.push_back(boolean("realtime.lockstep",
+                      "bench time moves only by ADVANCE commands (serve --lockstep), as fast as "
+                      "the CPU and the flight controller allow",
+                      [](BenchConfig& c) -> bool& { return c.realtime.lockstep; }));
+  f.push_back(number("realtime.lockstep_fc_wait_s", positive(10),
+                     "lockstep: wall-clock bound on the wait for the flight controller's answer "
+                     "to the IMU sample its loop runs on",
+                     [](BenchConfig& c) -> double& { return c.realtime.lockstep_fc_wait_s; }));
   f.push_back(number("telemetry.vehicle_state_rate_hz", positive(1e5),
                      "vehicle state (truth) publication rate; divides bench.physics_rate_hz",
                      [](BenchConfig& c) -> double& { return c.telemetry.vehicle_state_rate_hz; }));
@@ -594,6 +603,27 @@ std::vector<Field> make_fields() {
       "dds.participant_profile", "non-empty string",
       "participant profile of profiles_file the bench is made from",
       [](BenchConfig& c) -> std::string& { return c.dds.participant_profile; }, non_empty));
+  f.push_back(boolean("dds.security.enabled",
+                      "DDS Security on the participant (docs/dds-security.md): only "
+                      "authenticated, permitted participants command and read the bench",
+                      [](BenchConfig& c) -> bool& { return c.dds.security.enabled; }));
+  for (const auto& [name, what, member] :
+       std::vector<std::tuple<std::string, std::string, std::string DdsSecurityConfig::*>>{
+           {"identity_ca", "identity CA certificate (PEM)", &DdsSecurityConfig::identity_ca},
+           {"identity_certificate", "this participant's certificate (PEM)",
+            &DdsSecurityConfig::identity_certificate},
+           {"private_key", "its private key (PEM)", &DdsSecurityConfig::private_key},
+           {"permissions_ca", "permissions CA certificate (PEM)",
+            &DdsSecurityConfig::permissions_ca},
+           {"governance", "signed governance document (S/MIME)", &DdsSecurityConfig::governance},
+           {"permissions", "signed permissions of this identity (S/MIME)",
+            &DdsSecurityConfig::permissions}}) {
+    f.push_back(text(
+        "dds.security." + name, "non-empty string",
+        what + " (a relative path: to the config directory; read when security is enabled)",
+        [member = member](BenchConfig& c) -> std::string& { return c.dds.security.*member; },
+        non_empty));
+  }
   f.push_back(boolean("recording.enabled", "record each real-time run into its own run folder",
                       [](BenchConfig& c) -> bool& { return c.recording.enabled; }));
   f.push_back(text(

@@ -29,12 +29,13 @@ std::string str(std::string_view s) { return std::string(s); }
 }  // namespace
 
 struct DdsBenchBridge::Impl {
-  Impl(BenchServer& s, const BenchConfig& c, const std::string& profiles, const std::string& b)
+  Impl(BenchServer& s, const BenchConfig& c, const std::string& profiles, const std::string& b,
+       const dds::DdsParticipantOptions& options)
       : server(s),
         config(c),
         bus(b),
         bench_id(c.dds.bench_id),
-        participant(c.dds.domain_id, profiles, c.dds.participant_profile) {
+        participant(c.dds.domain_id, profiles, c.dds.participant_profile, options) {
     using namespace hilbench::dds;
     const auto telemetry = str(qos_profile::kTelemetry);
     vehicle = participant.make_writer<hilbench::VehicleStatePubSubType>(str(topic::kVehicleState),
@@ -89,11 +90,13 @@ struct DdsBenchBridge::Impl {
     const CommandReply reply = server.command(request);
     if (!reply.pending) {
       ack(request.id, reply.result == CommandResultCode::kDone, static_cast<int>(reply.result),
-          reply.message);
+          reply.message, static_cast<std::int64_t>(server.bench().time_s() * 1e9));
     }
   }
 
-  void ack(std::uint32_t id, bool accepted, int result, const std::string& message) {
+  /// stamp_ns: the bench time at which the command was applied (or answered, if refused here).
+  void ack(std::uint32_t id, bool accepted, int result, const std::string& message,
+           std::int64_t stamp_ns) {
     std::pair<std::string, std::uint32_t> who;
     {
       std::lock_guard lock(mutex);
@@ -104,7 +107,7 @@ struct DdsBenchBridge::Impl {
     }
     hilbench::CommandAck a;
     a.bench_id(bench_id);
-    a.stamp_ns(static_cast<std::uint64_t>(server.bench().time_s() * 1e9));
+    a.stamp_ns(static_cast<std::uint64_t>(std::max<std::int64_t>(0, stamp_ns)));
     a.sender(who.first);
     a.command_id(who.second);
     a.accepted(accepted);
@@ -112,7 +115,7 @@ struct DdsBenchBridge::Impl {
     a.message(message.substr(0, 255));
     acks.write(a);
     static constexpr const char* kResults[] = {"DONE", "REFUSED", "INVALID"};
-    server.pump().record_command({{"ack_sim_s", server.bench().time_s()},
+    server.pump().record_command({{"ack_sim_s", static_cast<double>(stamp_ns) * 1e-9},
                                   {"sender", who.first},
                                   {"command_id", who.second},
                                   {"result", kResults[result >= 0 && result < 3 ? result : 2]},
@@ -126,7 +129,7 @@ struct DdsBenchBridge::Impl {
     st.state(static_cast<hilbench::BenchState>(state));
     st.bus(bus.substr(0, 63));
     st.sim_time_s(static_cast<double>(s.sim_ns) * 1e-9);
-    st.wall_time_s(static_cast<double>(s.tick) / config.physics_rate_hz);
+    st.wall_time_s(server.wall_time_s());
     st.armed(s.arm_switch);
     const std::string folder = server.pump().recording_path();
     st.recording(!folder.empty());
@@ -134,7 +137,9 @@ struct DdsBenchBridge::Impl {
     st.flight_controller_seen(s.flight_controller_seen);
     st.software_version("0.1.0");
     st.heartbeat_seq(heartbeat++);
+    st.lockstep(config.realtime.lockstep);
     status.write(st);
+    last_status_ns = can::monotonic_ns();
     last_armed = s.arm_switch;
     last_paused = s.paused;
     last_recording = !folder.empty();
@@ -163,6 +168,7 @@ struct DdsBenchBridge::Impl {
   std::uint64_t heartbeat = 0;
   bool last_armed = false, last_paused = false, last_recording = false, last_fc_seen = false;
   bool first_status = true;
+  std::int64_t last_status_ns = 0;  ///< CLOCK_MONOTONIC of the last status written
   TelemetrySample last{};
   mutable std::mutex mutex;
   std::map<std::uint32_t, std::pair<std::string, std::uint32_t>> pending;
@@ -170,8 +176,9 @@ struct DdsBenchBridge::Impl {
 };
 
 DdsBenchBridge::DdsBenchBridge(BenchServer& server, const BenchConfig& config,
-                               const std::string& profiles_path, const std::string& bus)
-    : impl_(std::make_unique<Impl>(server, config, profiles_path, bus)) {}
+                               const std::string& profiles_path, const std::string& bus,
+                               const dds::DdsParticipantOptions& participant_options)
+    : impl_(std::make_unique<Impl>(server, config, profiles_path, bus, participant_options)) {}
 
 DdsBenchBridge::~DdsBenchBridge() = default;
 
@@ -282,10 +289,18 @@ void DdsBenchBridge::on_event(const BenchEvent& e) {
 }
 
 void DdsBenchBridge::on_outcome(const CommandOutcome& o) {
-  impl_->ack(o.id, o.done, o.done ? 0 : 1, std::string(text_of(o.message)));
+  impl_->ack(o.id, o.done, o.done ? 0 : 1, std::string(text_of(o.message)), o.sim_ns);
 }
 
 void DdsBenchBridge::on_timing(const LoopTimingRow& row) {
+  Impl& d = *impl_;
+  if (d.config.realtime.lockstep && can::monotonic_ns() - d.last_status_ns > 900'000'000) {
+    // A held lockstep bench sends no telemetry, but its heartbeat goes on (about once a second,
+    // at the statistics period), at the bench time it is held at.
+    TelemetrySample held = d.last;
+    held.sim_ns = static_cast<std::int64_t>(std::llround(d.server.bench().time_s() * 1e9));
+    d.publish_status(held, held.paused ? hilbench::BENCH_PAUSED : hilbench::BENCH_RUNNING);
+  }
   hilbench::TimingStatistics t;
   t.bench_id(impl_->bench_id);
   t.stamp_ns(static_cast<std::uint64_t>(impl_->last.sim_ns));

@@ -50,9 +50,18 @@ void FaultState::inject(const FaultCommand& c, std::int64_t now_ns) {
     case FaultKind::kBusOff:
       bus_off_until_ns_ = now_ns + std::llround(c.values[0] * 1e9);
       break;
+    case FaultKind::kFcRestart:
+    case FaultKind::kFcOverrun:
+      active_[i] = false;  // one-shot: the bench sends its request in this tick, and that is all
+      break;
     default:
       break;
   }
+}
+
+std::uint8_t FaultState::babbling_priority() const {
+  const double p = commands_[index(FaultKind::kBabblingNode)].values[1];
+  return static_cast<std::uint8_t>(std::clamp(std::lround(p), 0L, 31L));
 }
 
 bool FaultState::clear(FaultKind kind) {

@@ -4,10 +4,13 @@
 #include <boost/asio/io_context.hpp>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <numeric>
 
 #include "fault_transport.hpp"
 #include "frame_tap.hpp"
+#include "hilbench/can/nodes/filler_traffic.hpp"
+#include "hilbench/can/nodes/maintenance_client.hpp"
 #include "hilbench/can/transfer/can_id.hpp"
 #include "hilbench/can/transport/clock.hpp"
 #include "hilbench/controller/axes.hpp"
@@ -33,6 +36,31 @@ std::array<double, 3> arr3(const V& v) {
   return {v[0], v[1], v[2]};
 }
 
+/// preferred, or the next lower node ID that no configured device (nor `also`) has.
+std::uint8_t free_node_id(const BenchConfig& config, int preferred, int also_a = 0,
+                          int also_b = 0) {
+  const CanBenchConfig& c = config.can;
+  for (int id = preferred; id > 0; --id) {
+    const bool esc = id >= c.esc_first_node_id && id < c.esc_first_node_id + can::kVehicleEscCount;
+    if (esc || id == c.fc_node_id || id == c.imu_node_id || id == c.mag_node_id ||
+        id == c.ahrs_node_id || id == c.rc_node_id || id == c.battery_node_id || id == also_a ||
+        id == also_b) {
+      continue;
+    }
+    return static_cast<std::uint8_t>(id);
+  }
+  return static_cast<std::uint8_t>(preferred);  // 127 IDs cannot all be taken by 13 nodes
+}
+
+can::bus_model::BusBitrates load_bitrates(const BenchConfig& config) {
+  // As the bench's bus statistics count the load (bench_pump.cpp).
+  can::bus_model::BusBitrates b;
+  b.nominal_bps = config.can.bitrate_bps;
+  b.data_bps = std::max(config.can.data_bitrate_bps, config.can.bitrate_bps);
+  b.bit_rate_switch = b.data_bps > b.nominal_bps;
+  return b;
+}
+
 }  // namespace
 
 /// The loop's view of the outside: the vehicle's nodes publish the sensors the loop samples,
@@ -45,6 +73,7 @@ struct RealtimeBench::LoopPort final : plant::FlightControllerPort {
     last_imu = sample;
     bench.side_->publish_imu(sample, to_ns(sample.time_s));
     bench.imu_sent_ns_ = can::monotonic_ns();
+    if (bench.lockstep_) bench.on_imu_lockstep(to_ns(sample.time_s));
     bench.matcher_.on_imu_sent(to_ns(sample.time_s), can::realtime_ns());
   }
   void on_mag_sample(double time_s, const Eigen::Vector3d& truth_field) override {
@@ -84,6 +113,12 @@ RealtimeBench::RealtimeBench(const BenchConfig& config, boost::asio::io_context&
   faults_ = std::make_unique<FaultState>(config.seed);
   fault_link_ = std::make_unique<FaultTransport>(*tap_, *faults_);
   side_ = std::make_unique<VehicleBusSide>(config, simulation_->plant, *fault_link_);
+  const std::uint8_t maintenance_id = free_node_id(config, can::kMaintenanceNodeId);
+  const std::uint8_t babbler_id = free_node_id(config, 126, maintenance_id);
+  maintenance_ = std::make_unique<can::MaintenanceClient>(maintenance_id, *tap_, config.can.fd);
+  babbler_ = std::make_unique<can::FillerTraffic>(babbler_id, *tap_, config.can.fd);
+  loader_ = std::make_unique<can::FillerTraffic>(
+      free_node_id(config, 125, maintenance_id, babbler_id), *tap_, config.can.fd);
   port_ = std::make_unique<LoopPort>(*this);
   state_ = simulation_->initial_state(config);
   held_ = state_.plant;
@@ -96,6 +131,10 @@ RealtimeBench::RealtimeBench(const BenchConfig& config, boost::asio::io_context&
         std::gcd(telemetry_divider_, tick_divider(config.physics_rate_hz, rate_hz));
   }
   controller_divider_ = tick_divider(config.physics_rate_hz, config.attitude.rate_hz);
+  lockstep_ = config.realtime.lockstep;
+  // hexa-fc's rule (controller/fc_node/app/hexa_fc_main.cpp): one step per this many samples.
+  fc_divider_ = static_cast<std::uint64_t>(
+      std::max(1L, std::lround(config.imu.rate_hz / config.attitude.rate_hz)));
 }
 
 RealtimeBench::~RealtimeBench() {
@@ -112,6 +151,16 @@ void RealtimeBench::start() {
     const bool dronecan = frame.extended && !frame.error &&
                           can::decode_can_id(frame.id, h) == can::TransferError::kOk;
     if (dronecan) watch_flight_controller(frame, h);
+    can::RestartResponse restart;
+    if (dronecan && h.kind == can::TransferKind::kServiceResponse &&
+        h.destination_node_id == maintenance_->node_id() &&
+        maintenance_->accept(frame, now_ns(), &restart)) {
+      char text[160];
+      std::snprintf(text, sizeof text, "node %d answered RestartNode: ok = %s",
+                    restart.from_node_id, restart.ok ? "true" : "false");
+      emit_event(restart.ok ? EventSeverity::kInfo : EventSeverity::kWarning, "fc_restart_response",
+                 text);
+    }
     side_->accept(frame, now_ns());
     if (dronecan && can::is_wall_clock_stamp(frame.timestamp_ns)) {
       TimingMark m;
@@ -136,6 +185,8 @@ void RealtimeBench::start() {
   if (can::encode_can_id(status, probe, id) == can::TransferError::kOk) {
     filters.push_back({id, 0x00FFFFFFu, true});
   }
+  // RestartNode responses to the bench's maintenance node (fc_restart).
+  filters.push_back(maintenance_->acceptance_filter());
   fault_link_->set_filters(filters);  // in the kernel on SocketCAN
 }
 
@@ -172,6 +223,7 @@ void RealtimeBench::emit_event(EventSeverity severity, const char* code, const c
 void RealtimeBench::reply(std::uint32_t id, bool done, const char* message) {
   CommandOutcome o;
   o.id = id;
+  o.sim_ns = now_ns();
   o.done = done;
   copy_text(o.message, message);
   outcomes_.try_push(o);
@@ -261,12 +313,20 @@ void RealtimeBench::apply(const BenchCommand& c) {
       reply(c.id, true, "resumed");
       return;
     case BenchCommandKind::kShutdown:
+      if (advance_active_) {
+        advance_active_ = false;
+        std::snprintf(text, sizeof text, "ADVANCE: the bench shut down at t = %.6f s", now_s);
+        reply(advance_id_, false, text);
+      }
       shutdown_.store(true, std::memory_order_release);
       reply(c.id, true, "shutting down");
       return;
     case BenchCommandKind::kInjectFault:
     case BenchCommandKind::kClearFault:
       apply_fault(c);
+      return;
+    case BenchCommandKind::kAdvance:
+      apply_advance(c);
       return;
     case BenchCommandKind::kStartRecording:
     case BenchCommandKind::kStopRecording:
@@ -288,6 +348,10 @@ void RealtimeBench::apply_fault(const BenchCommand& c) {
     faults_->inject(c.fault, now_ns());
     sync_esc_faults();
     FaultState::describe(c.fault, text, sizeof text);
+    if (!send_fc_fault(c.fault)) {
+      reply(c.id, false, "the bus refused the request frame: nothing was sent");
+      return;
+    }
     emit_event(EventSeverity::kWarning, "fault_injected", text);
     reply(c.id, true, text);
     return;
@@ -301,6 +365,39 @@ void RealtimeBench::apply_fault(const BenchCommand& c) {
   if (was) emit_event(EventSeverity::kInfo, "fault_cleared", text);
   reply(c.id, true, text);
 }
+
+bool RealtimeBench::send_fc_fault(const FaultCommand& fault) {
+  if (fault.kind == FaultKind::kFcRestart) {
+    return maintenance_->request_restart(static_cast<std::uint8_t>(config_.can.fc_node_id),
+                                         now_ns());
+  }
+  if (fault.kind == FaultKind::kFcOverrun) {
+    return maintenance_->send_overrun(static_cast<std::uint16_t>(std::lround(fault.values[0])),
+                                      now_ns());
+  }
+  return true;
+}
+
+void RealtimeBench::run_fault_traffic() {
+  if (faults_->active(FaultKind::kBabblingNode)) {
+    babbler_->set_rate(faults_->babbling_rate_hz(), faults_->babbling_priority());
+  } else {
+    babbler_->stop();
+  }
+  if (faults_->active(FaultKind::kBusLoad)) {
+    loader_->set_load(faults_->bus_load_fraction(), load_bitrates(config_),
+                      config_.can.load_stuffing);
+  } else {
+    loader_->stop();
+  }
+  const std::int64_t period_ns = to_ns(simulation_->loop.physics_period_s());
+  babbler_->send_due(now_ns(), period_ns);
+  loader_->send_due(now_ns(), period_ns);
+}
+
+std::uint8_t RealtimeBench::maintenance_node_id() const { return maintenance_->node_id(); }
+std::uint8_t RealtimeBench::babbling_node_id() const { return babbler_->node_id(); }
+std::uint8_t RealtimeBench::bus_load_node_id() const { return loader_->node_id(); }
 
 std::int64_t RealtimeBench::now_ns() const {
   return static_cast<std::int64_t>(state_.tick) * to_ns(simulation_->loop.physics_period_s());
@@ -337,6 +434,7 @@ void RealtimeBench::watch_flight_controller(const can::CanFrame& frame,
         status != can::codec::DecodeStatus::kTrailingBytes) {
       return;
     }
+    if (lockstep_) on_fc_tag(tag.imu_timestamp_usec);
     ClosedLoopMatch match;
     if (matcher_.on_tag(static_cast<std::int64_t>(tag.imu_timestamp_usec) * 1000,
                         tag.command_transfer_id, now_ns(), &match)) {
@@ -450,6 +548,7 @@ void RealtimeBench::tick(const plant::TickTiming& timing) {
   BenchCommand command;
   for (int i = 0; i < kCommandsPerTick && commands_.try_pop(command); ++i) apply(command);
   fault_link_->release_due(now_ns());
+  run_fault_traffic();
 
   const plant::LockstepLoop& loop = simulation_->loop;
   const double period_s = loop.physics_period_s();
@@ -522,6 +621,103 @@ void RealtimeBench::tick(const plant::TickTiming& timing) {
   t.skipped_before = static_cast<std::uint32_t>(timing.skipped_before);
   t.overrun = timing.overrun;
   timing_.try_push(t);
+}
+
+// -- lockstep ---------------------------------------------------------------------------
+
+void RealtimeBench::apply_advance(const BenchCommand& c) {
+  char text[160];
+  if (!lockstep_) {
+    reply(c.id, false, "ADVANCE: this bench runs in real time (serve --lockstep for lockstep)");
+    return;
+  }
+  const double period_s = simulation_->loop.physics_period_s();
+  if (advance_active_) {
+    std::snprintf(text, sizeof text, "ADVANCE: another ADVANCE is running (to t = %.6f s)",
+                  static_cast<double>(advance_target_tick_) * period_s);
+    reply(c.id, false, text);
+    return;
+  }
+  const long long ticks = std::max(1LL, std::llround(c.values[0] / period_s));
+  advance_active_ = true;
+  advance_id_ = c.id;
+  advance_target_tick_ = state_.tick + static_cast<std::uint64_t>(ticks);
+}
+
+bool RealtimeBench::advance_pending() {
+  if (!advance_active_) return false;
+  if (state_.tick < advance_target_tick_) return true;
+  advance_active_ = false;
+  sim_ns_.store(now_ns(), std::memory_order_relaxed);
+  char text[160];
+  std::snprintf(text, sizeof text, "advanced to t = %.6f s", static_cast<double>(now_ns()) * 1e-9);
+  reply(advance_id_, true, text);
+  return false;
+}
+
+void RealtimeBench::hold() {
+  adopt_pending_simulation();
+  sim_ns_.store(now_ns(), std::memory_order_relaxed);
+  BenchCommand command;
+  for (int i = 0; i < kCommandsPerTick && commands_.try_pop(command); ++i) apply(command);
+  io_.poll();
+}
+
+void RealtimeBench::on_imu_lockstep(std::int64_t sample_ns) {
+  ++imu_emitted_;
+  const auto usec = static_cast<std::uint64_t>(sample_ns > 0 ? sample_ns / 1000 : 0);
+  imu_ring_[imu_emitted_ % imu_ring_.size()] = {usec, imu_emitted_};
+  if (fc_answering_ && imu_emitted_ % fc_divider_ == fc_phase_) {
+    fc_wait_ = true;
+    fc_wait_usec_ = usec;
+    fc_wait_index_ = imu_emitted_;
+  }
+}
+
+void RealtimeBench::on_fc_tag(std::uint64_t imu_usec) {
+  fc_answering_ = true;
+  // The sample it answers tells on which samples it steps (it counts from its own start, and
+  // misses the samples lost on the way): the phase follows it.
+  for (const std::array<std::uint64_t, 2>& e : imu_ring_) {
+    if (e[1] != 0 && e[0] == imu_usec) {
+      fc_phase_ = e[1] % fc_divider_;
+      break;
+    }
+  }
+  if (fc_wait_ && (imu_usec >= fc_wait_usec_ || fc_wait_index_ % fc_divider_ != fc_phase_)) {
+    fc_wait_ = false;  // answered, or a sample it does not step on
+  }
+}
+
+void RealtimeBench::wait_for_flight_controller() {
+  if (!fc_wait_) return;
+  ++fc_waits_;
+  const std::int64_t deadline_ns =
+      can::monotonic_ns() + static_cast<std::int64_t>(config_.realtime.lockstep_fc_wait_s * 1e9);
+  for (;;) {
+    io_.poll();
+    if (!fc_wait_) {
+      fc_timeout_reported_ = false;  // a burst of timeouts ends with an answer
+      return;
+    }
+    if (can::monotonic_ns() >= deadline_ns) break;
+    const timespec pause{0, 20'000};  // the flight controller may need this CPU
+    ::nanosleep(&pause, nullptr);
+  }
+  fc_wait_ = false;
+  fc_answering_ = false;  // no more waits until it is heard again
+  ++fc_timeouts_;
+  if (!fc_timeout_reported_) {
+    fc_timeout_reported_ = true;
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "no answer of the flight controller (node %d) to the IMU sample of t = %.3f s "
+                  "within %.3f s: stepping on without it (%llu timeouts so far)",
+                  config_.can.fc_node_id, static_cast<double>(fc_wait_usec_) * 1e-6,
+                  config_.realtime.lockstep_fc_wait_s,
+                  static_cast<unsigned long long>(fc_timeouts_));
+    emit_event(EventSeverity::kWarning, "lockstep_fc_timeout", text);
+  }
 }
 
 }  // namespace hilbench::server

@@ -11,6 +11,10 @@
 #   bench.system.run_mcast           hilbench run: the default mission, its summary table, Ctrl-C
 #   bench.system.campaign_mcast      hilbench campaign run: the fault matrix passes, an impossible
 #                                    check fails with exit 1; store, JUnit, report (campaign_mcast.sh)
+#   bench.system.campaign_benches_netns  hilbench campaign run over three benches (serve + hexa-fc
+#                                    each) in network namespaces on a private bridge, DDS over
+#                                    the veths: runs spread, a kill -9'd bench's run re-queued
+#                                    (campaign_benches_netns.sh)
 #   bench.system.serve_socketcan_uml serve_mcast's checks on SocketCAN vcan0 in the UML guest
 add_executable(bench_probe bench_probe.cpp probe_link.cpp telemetry_checks.cpp command_checks.cpp
                            fc_kill_checks.cpp ${PROJECT_SOURCE_DIR}/tests/dds/asan_default_options.cpp)
@@ -32,6 +36,9 @@ bench_system_test(fc_kill_mcast 111 fc_kill_mcast.sh mcast:0 --overlay ${BENCH_S
 bench_system_test(serve_kill9_mcast 112 serve_kill9_mcast.sh mcast:0 --overlay ${BENCH_SYSTEM_HOVER})
 bench_system_test(run_mcast 113 run_mcast.sh mcast:0)
 bench_system_test(campaign_mcast 116 campaign_mcast.sh mcast:0 --overlay ${BENCH_SYSTEM_HOVER})
+bench_system_test(campaign_benches_netns 121 campaign_benches_netns.sh mcast:0
+                  --overlay ${BENCH_SYSTEM_HOVER})
+set_tests_properties(bench.system.campaign_benches_netns PROPERTIES TIMEOUT 200 SKIP_RETURN_CODE 77)
 
 # The serve test on real SocketCAN (vcan0) in the User-Mode Linux guest, registered where
 # tests/can/system registers its UML tests (not under ASan: its shadow memory does not fit a

@@ -165,8 +165,9 @@ TEST(NoAllocation, RealtimeBenchTickDoesNotAllocateAfterAWarmUp) {
   EXPECT_EQ(harness->bench().timing_dropped(), 0u);
 }
 
-// Every implemented fault active at once (sensor, ESC, plant and all the CAN frame faults on
-// every frame, the delay ring filling and emptying, a bus-off and its recovery), injected and
+// Every fault active at once (sensor, ESC, plant and all the CAN frame faults on every frame,
+// the delay ring filling and emptying, a bus-off and its recovery, the babbling node and the bus
+// load, a flight-controller restart and overrun), injected and
 // cleared inside the measured windows: the ticks still allocate nothing.
 std::vector<BenchCommand> fault_commands() {
   struct Spec {
@@ -189,6 +190,10 @@ std::vector<BenchCommand> fault_commands() {
       {"can_duplicate", {0.2}, "all"},
       {"can_corrupt", {0.1}, "uavcan.equipment.esc.Status"},
       {"bus_off", {0.02}, ""},
+      {"babbling_node", {2000, 5}, ""},
+      {"bus_load", {20}, ""},
+      {"fc_restart", {}, ""},  // the flight controller node in the harness answers and restarts
+      {"fc_overrun", {1}, ""},
   };
   std::vector<BenchCommand> out;
   for (const Spec& s : specs) {

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -36,6 +37,7 @@ class CommandHandlerTest : public TempDirTest {
   void SetUp() override {
     TempDirTest::SetUp();
     tree_ = load_config_dir(kConfigDir);
+    for (const std::string& a : extra_) tree_.apply_assignment(a, "test");
     config_ = build_bench_config(tree_);
     RealtimeBenchOptions options;
     harness_ = std::make_unique<InprocBench>(config_, options, true);
@@ -100,6 +102,7 @@ class CommandHandlerTest : public TempDirTest {
     return static_cast<std::uint64_t>(std::llround(s * config_.physics_rate_hz));
   }
 
+  std::vector<std::string> extra_;  ///< assignments over the configuration (before SetUp)
   ConfigTree tree_;
   BenchConfig config_;
   std::unique_ptr<InprocBench> harness_;
@@ -160,7 +163,10 @@ TEST_F(CommandHandlerTest, CommandKindNamesFollowCommandIdl) {
   EXPECT_STREQ(command_kind_name(static_cast<int>(hilbench::COMMAND_SET_REFERENCE_PROGRAM)),
                "SET_REFERENCE_PROGRAM");
   EXPECT_STREQ(command_kind_name(static_cast<int>(hilbench::COMMAND_SET_REFERENCE_PROGRAM) + 1),
-               "UNKNOWN");
+               "ADVANCE");
+  EXPECT_EQ(static_cast<int>(CommandKindCode::kAdvance), static_cast<int>(hilbench::COMMAND_ADVANCE));
+  EXPECT_STREQ(command_kind_name(static_cast<int>(hilbench::COMMAND_ADVANCE)), "ADVANCE");
+  EXPECT_STREQ(command_kind_name(static_cast<int>(hilbench::COMMAND_ADVANCE) + 1), "UNKNOWN");
   EXPECT_STREQ(command_kind_name(-1), "UNKNOWN");
 }
 
@@ -271,7 +277,7 @@ TEST_F(CommandHandlerTest, AModelChangeIsInstalledAndASecondOneIsRefusedUntilAdo
 }
 
 TEST_F(CommandHandlerTest, UnknownKindsAreInvalid) {
-  for (const int kind : {-1, static_cast<int>(hilbench::COMMAND_SET_REFERENCE_PROGRAM) + 1, 99}) {
+  for (const int kind : {-1, static_cast<int>(hilbench::COMMAND_ADVANCE) + 1, 99}) {
     expect_invalid(send_kind(kind), {"unknown command kind " + std::to_string(kind)});
   }
   EXPECT_TRUE(queue_empty());
@@ -642,6 +648,161 @@ TEST_F(CommandHandlerTest, AStepProgramIsFlownFromTheTickThatAppliesIt) {
   }
   EXPECT_LT(before, 0.1);
   EXPECT_NEAR(after, 4.0, 0.1);  // the sticks quantize to 1 us (~0.06 deg)
+}
+
+// --- ADVANCE and lockstep benches ----------------------------------------------------------------
+
+TEST_F(CommandHandlerTest, AdvanceWithABadValueIsInvalid) {
+  for (const double v : {0.0, -1.0, 3600.5, kNaN, kInf}) {
+    expect_invalid(send(CommandKindCode::kAdvance, {v}), {"ADVANCE: values[0] = ", "(0, 3600]"});
+  }
+  EXPECT_TRUE(queue_empty());
+}
+
+TEST_F(CommandHandlerTest, AdvanceIsRefusedOnARealtimeBench) {
+  const CommandReply r = send(CommandKindCode::kAdvance, {1.0});
+  EXPECT_FALSE(r.pending);
+  EXPECT_EQ(r.result, CommandResultCode::kRefused);
+  EXPECT_EQ(r.message, "ADVANCE: this bench runs in real time (serve --lockstep for lockstep)");
+  EXPECT_TRUE(queue_empty());
+}
+
+class LockstepCommandTest : public CommandHandlerTest {
+ protected:
+  void SetUp() override {
+    extra_ = {"realtime.lockstep=true", "realtime.lockstep_fc_wait_s=0.005"};
+    CommandHandlerTest::SetUp();
+  }
+  /// The outcome of command id, straight from the bench's queue (hold() and advance_pending()
+  /// answer outside the harness's ticks); other outcomes are dropped.
+  std::optional<CommandOutcome> take_outcome(std::uint32_t id) {
+    CommandOutcome o;
+    while (bench().outcomes().try_pop(o)) {
+      if (o.id == id) return o;
+    }
+    return std::nullopt;
+  }
+  /// What the lockstep loop does while an ADVANCE runs; returns the ticks run.
+  std::uint64_t advance_all(InprocBench& h) {
+    std::uint64_t n = 0;
+    while (h.bench().advance_pending()) {
+      h.tick();
+      h.bench().wait_for_flight_controller();
+      ++n;
+    }
+    return n;
+  }
+  bool saw_event(const char* code) const {
+    for (std::size_t i = 0; i < harness_->event_count(); ++i) {
+      if (text_of(harness_->event(i).code) == code) return true;
+    }
+    return false;
+  }
+};
+
+TEST_F(LockstepCommandTest, CommandsWhileHeldAreAppliedAtOnceAtTheHeldTime) {
+  ASSERT_TRUE(bench().lockstep());
+  bench().hold();
+  EXPECT_FALSE(bench().advance_pending());
+  EXPECT_EQ(bench().ticks(), 0u);
+  expect_pending(send(CommandKindCode::kArm));
+  const std::uint32_t arm = last_id_;
+  bench().hold();  // no tick: applied and answered now
+  std::optional<CommandOutcome> o = take_outcome(arm);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_TRUE(o->done);
+  EXPECT_EQ(o->sim_ns, 0);
+  EXPECT_EQ(bench().ticks(), 0u);
+
+  expect_pending(send(CommandKindCode::kAdvance, {0.5}));
+  const std::uint32_t advance = last_id_;
+  bench().hold();
+  EXPECT_FALSE(take_outcome(advance).has_value());  // answered only at its target
+  EXPECT_EQ(advance_all(*harness_), ticks_of(0.5));
+  o = take_outcome(advance);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_TRUE(o->done);
+  EXPECT_EQ(o->sim_ns, 500'000'000);
+  EXPECT_EQ(text_of(o->message), "advanced to t = 0.500000 s");
+  EXPECT_NEAR(bench().time_s(), 0.5, 1e-12);
+
+  // Held at 0.5 s: a reference program is timed from there, and answered with that stamp.
+  expect_pending(
+      send(CommandKindCode::kSetReferenceProgram, {}, "", "step:0,4,0.5;hold:0;hold:0;alt=-1"));
+  const std::uint32_t program = last_id_;
+  bench().hold();
+  o = take_outcome(program);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_TRUE(o->done);
+  EXPECT_EQ(o->sim_ns, 500'000'000);
+  EXPECT_TRUE(contains(text_of(o->message), "t = 0.500000 s")) << text_of(o->message);
+  EXPECT_EQ(bench().ticks(), ticks_of(0.5));
+}
+
+TEST_F(LockstepCommandTest, ASecondAdvanceWhileOneRunsIsRefused) {
+  expect_pending(send(CommandKindCode::kAdvance, {1.0}));
+  const std::uint32_t first = last_id_;
+  bench().hold();
+  ASSERT_TRUE(bench().advance_pending());
+  expect_pending(send(CommandKindCode::kAdvance, {1.0}));
+  const std::uint32_t second = last_id_;
+  harness_->tick();  // takes the second
+  const CommandOutcome* o = harness_->outcome_of(second);
+  ASSERT_NE(o, nullptr);
+  EXPECT_FALSE(o->done);
+  EXPECT_EQ(text_of(o->message), "ADVANCE: another ADVANCE is running (to t = 1.000000 s)");
+  EXPECT_EQ(advance_all(*harness_), ticks_of(1.0) - 1);
+  const std::optional<CommandOutcome> done = take_outcome(first);
+  ASSERT_TRUE(done.has_value());
+  EXPECT_EQ(done->sim_ns, 1'000'000'000);
+}
+
+TEST_F(LockstepCommandTest, TheBenchWaitsForTheFlightControllersAnswerAndStepsOnWithoutIt) {
+  expect_pending(send(CommandKindCode::kArm));
+  expect_pending(send(CommandKindCode::kAdvance, {3.0}));
+  bench().hold();
+  bench().hold();
+  EXPECT_EQ(advance_all(*harness_), ticks_of(3.0));
+  // Answered in time at every controller sample once it was heard: no timeout.
+  const std::uint64_t steps = ticks_of(3.0) * static_cast<std::uint64_t>(config_.attitude.rate_hz) /
+                              static_cast<std::uint64_t>(config_.physics_rate_hz);
+  EXPECT_GT(bench().lockstep_fc_waits(), steps - 5);
+  EXPECT_LE(bench().lockstep_fc_waits(), steps);
+  EXPECT_EQ(bench().lockstep_fc_timeouts(), 0u);
+  EXPECT_FALSE(harness_->telemetry().on_test_stand);  // it flies
+
+  // The flight controller falls silent (its frames are not delivered): one timeout, one event,
+  // and no more waiting until it is heard again.
+  expect_pending(send(CommandKindCode::kAdvance, {0.2}));
+  bench().hold();
+  plant::TickTiming t;
+  while (bench().advance_pending()) {
+    bench().tick(t);
+    bench().wait_for_flight_controller();
+  }
+  EXPECT_EQ(bench().lockstep_fc_timeouts(), 1u);
+  harness_->tick();  // drains the events (and delivers the frames: the FC is heard again)
+  EXPECT_TRUE(saw_event("lockstep_fc_timeout"));
+  const std::uint64_t waits = bench().lockstep_fc_waits();
+  expect_pending(send(CommandKindCode::kAdvance, {0.5}));
+  bench().hold();
+  advance_all(*harness_);
+  EXPECT_GT(bench().lockstep_fc_waits(), waits);  // waiting again
+  EXPECT_EQ(bench().lockstep_fc_timeouts(), 1u);
+}
+
+TEST_F(LockstepCommandTest, WithoutAFlightControllerTheBenchDoesNotWait) {
+  RealtimeBenchOptions options;
+  InprocBench solo(config_, options, false);
+  BenchCommand c;
+  c.id = 7;
+  c.kind = BenchCommandKind::kAdvance;
+  c.values[0] = 1.0;
+  ASSERT_TRUE(solo.bench().commands().try_push(c));
+  solo.bench().hold();
+  EXPECT_EQ(advance_all(solo), ticks_of(1.0));
+  EXPECT_EQ(solo.bench().lockstep_fc_waits(), 0u);
+  EXPECT_EQ(solo.bench().lockstep_fc_timeouts(), 0u);
 }
 
 }  // namespace

@@ -10,9 +10,12 @@
 
 #include "hilbench/can/nodes/node_core.hpp"
 #include "hilbench/can/transfer/can_id.hpp"
+#include "hilbench/can/transport/clock.hpp"
 #include "hilbench/dsdl/uavcan/equipment/ahrs/MagneticFieldStrength2.hpp"
 #include "hilbench/dsdl/uavcan/equipment/ahrs/RawIMU.hpp"
+#include "hilbench/dsdl/uavcan/equipment/esc/RawCommand.hpp"
 #include "hilbench/dsdl/uavcan/equipment/esc/Status.hpp"
+#include "hilbench/server/bus_statistics.hpp"
 #include "hilbench/server/command_handler.hpp"
 #include "hilbench/server/fault_state.hpp"
 #include "realtime_bench_harness.hpp"
@@ -36,6 +39,7 @@ struct SeenFrame {
   can::CanFrame frame;
   std::uint16_t data_type_id = 0;
   std::uint8_t source = 0;
+  std::int64_t wall_ns = 0;  ///< steady clock at arrival (the in-process bus stamps bus time)
 };
 struct SeenImu {
   std::int64_t arrival_ns = 0;
@@ -80,7 +84,7 @@ class Probe {
  private:
   void on_frame(const can::CanFrame& f) {
     can::TransferHeader h;
-    SeenFrame s{f, 0, 0};
+    SeenFrame s{f, 0, 0, can::monotonic_ns()};
     if (can::decode_can_id(f.id, h) == can::TransferError::kOk) {
       s.data_type_id = h.data_type_id;
       s.source = h.source_node_id;
@@ -200,8 +204,6 @@ TEST_F(FaultTest, InvalidFaultCommandsNameWhatIsWrong) {
          "target 'uavcan.equipment.Nothing'");
   expect(send(I, "can_drop", {1}, "id:0x40000000"), CommandResultCode::kInvalid, "29-bit");
   expect(send(I, "can_drop", {1}, ""), CommandResultCode::kInvalid, "target ''");
-  expect(send(I, "babbling_node", {100, 0}), CommandResultCode::kRefused, "not implemented yet");
-  expect(send(I, "fc_restart"), CommandResultCode::kRefused, "not implemented yet");
   expect(send(CommandKindCode::kClearFault, "bogus"), CommandResultCode::kInvalid,
          "name 'bogus' is not \"all\" nor a fault");
   BenchCommand c;
@@ -532,6 +534,178 @@ TEST_F(FaultTest, BusOffSilencesTheVehicleForItsDurationThenRecovers) {
   ASSERT_NE(recovered, nullptr);
   EXPECT_EQ(injected->sim_ns, at);
   EXPECT_EQ(recovered->sim_ns, at + 100'000'000);
+}
+
+// --- flight controller --------------------------------------------------------------------------
+
+constexpr std::uint16_t kRawCommand = esc::RawCommand::kDefaultDataTypeId;
+
+TEST_F(FaultTest, ImuSilenceFailsafeReachesTheBenchWithinTheTimeoutPlusFiftyMs) {
+  make(true);
+  ASSERT_TRUE(fly_off_the_stand());
+  ticks_s(0.5);
+  ASSERT_TRUE(harness_->fc()->armed());
+  ASSERT_EQ(harness_->telemetry().fc_vendor_status, 0u);
+  const std::int64_t at = inject("imu_silent");
+  const auto code = vendor_status_code(fc_node::FailsafeReason::kImuSilent);
+  std::int64_t seen_ns = -1;
+  for (int i = 0; i < 1500 && seen_ns < 0; ++i) {
+    harness_->tick();
+    if (harness_->telemetry().fc_vendor_status == code) seen_ns = harness_->telemetry().sim_ns;
+  }
+  ASSERT_GE(seen_ns, 0) << "the bench never saw the failsafe";
+  const std::int64_t timeout_ns = std::llround(config_.failsafe.imu_timeout_s * 1e9);
+  std::printf(
+      "imu_silent at %.3f s: failsafe in the bench's telemetry %.1f ms later "
+      "(imu_timeout_s %.0f ms)\n",
+      at * 1e-9, (seen_ns - at) * 1e-6, timeout_ns * 1e-6);
+  EXPECT_LE(seen_ns - at, timeout_ns + 50'000'000);
+  const BenchEvent* e = find_event("fc_failsafe");
+  ASSERT_NE(e, nullptr);
+  EXPECT_LE(e->sim_ns - at, timeout_ns + 50'000'000);
+  EXPECT_GE(harness_->fc()->counters().status_on_change, 1u);
+  // No NodeStatus burst: never two from the flight controller within the DSDL's 2 ms.
+  std::int64_t last = -1;
+  for (const SeenFrame& f : probe_->frames) {
+    if (f.data_type_id != 341 || f.source != config_.can.fc_node_id) continue;
+    if (last >= 0) {
+      EXPECT_GE(f.frame.timestamp_ns - last, 2'000'000);
+    }
+    last = f.frame.timestamp_ns;
+  }
+}
+
+TEST_F(FaultTest, FcRestartResetsTheControllerWhichReArmsOnlyOnTheSwitch) {
+  make(true);
+  ASSERT_TRUE(fly_off_the_stand());
+  ticks_s(0.5);
+  const fc_node::FlightControllerNode& fc = *harness_->fc();
+  ASSERT_TRUE(fc.armed());
+  const std::uint64_t steps_before = fc.control_state().controller_steps;
+  ASSERT_GT(steps_before, 100u);
+  const std::int64_t at = inject("fc_restart");
+  const BenchEvent* injected = find_event("fault_injected");
+  ASSERT_NE(injected, nullptr);
+  EXPECT_EQ(injected->sim_ns, at);
+  EXPECT_EQ(text_of(injected->message), "fc_restart");
+  ASSERT_GE(probe_->count(5), 1u) << "the RestartNode request is on the bus";
+  harness_->tick();
+  const BenchEvent* answered = find_event("fc_restart_response");
+  ASSERT_NE(answered, nullptr) << "the bench saw the response";
+  EXPECT_NE(text_of(answered->message).find("node 10 answered RestartNode: ok = true"),
+            std::string::npos)
+      << text_of(answered->message);
+  EXPECT_EQ(fc.counters().restarts, 1u);
+  EXPECT_LE(fc.control_state().controller_steps, 2u) << "the control state started over";
+  EXPECT_FALSE(fc.armed()) << "a restart disarms";
+  EXPECT_EQ(fc.failsafe(), fc_node::FailsafeReason::kNone);
+  EXPECT_EQ(fc.core().uptime_s(harness_->now_ns()), 0u);
+  ticks_s(0.5);
+  EXPECT_FALSE(fc.armed()) << "the switch is still high: no edge, no arming";
+  ASSERT_TRUE(send(CommandKindCode::kDisarm, "").pending);
+  ticks_s(0.1);
+  ASSERT_TRUE(send(CommandKindCode::kArm, "").pending);
+  ticks_s(0.1);
+  EXPECT_TRUE(fc.armed()) << "switch low, then high: armed again";
+  EXPECT_FALSE(bench().faults().active(FaultKind::kFcRestart));
+}
+
+TEST_F(FaultTest, FcOverrunStallsOneControlLoopAndShowsInTheCommandGaps) {
+  make(true);
+  ASSERT_TRUE(fly_off_the_stand());
+  ticks_s(0.3);
+  constexpr double kStallMs = 30.0;
+  auto max_gap_ms = [this] {
+    std::int64_t last = -1, max_gap = 0;
+    for (const SeenFrame& f : probe_->frames) {
+      if (f.data_type_id != kRawCommand || f.source != config_.can.fc_node_id) continue;
+      const bool start = (f.frame.data[f.frame.length - 1u] & 0x80) != 0;
+      if (!start) continue;
+      if (last >= 0) max_gap = std::max(max_gap, f.wall_ns - last);
+      last = f.wall_ns;
+    }
+    return static_cast<double>(max_gap) * 1e-6;
+  };
+  probe_->clear();
+  ticks_s(0.2);
+  const double before_ms = max_gap_ms();
+  // Not cleared: the stalled step is the inject tick's, and its gap is to the command before.
+  inject("fc_overrun", {kStallMs});
+  ticks_s(0.2);
+  const double after_ms = max_gap_ms();
+  std::printf("RawCommand gap max: %.2f ms before, %.2f ms with fc_overrun %.0f ms\n", before_ms,
+              after_ms, kStallMs);
+  EXPECT_GE(after_ms, kStallMs);
+  EXPECT_LT(before_ms, kStallMs);
+  EXPECT_EQ(harness_->fc()->counters().overruns_injected, 1u);
+  EXPECT_GE(harness_->fc()->counters().max_step_ns, 30'000'000);
+  EXPECT_TRUE(harness_->fc()->armed()) << "one late step at this rate is no failsafe";
+}
+
+// --- bus traffic --------------------------------------------------------------------------------
+
+TEST_F(FaultTest, BabblingNodeSendsItsRateAtItsPriorityWithinOneFramePerTick) {
+  make(false);
+  ticks_s(0.1);
+  constexpr double kRateHz = 2500.0;
+  inject("babbling_node", {kRateHz, 3});
+  const int node = bench().babbling_node_id();
+  EXPECT_EQ(node, 126);
+  probe_->clear();
+  const double per_tick = kRateHz / config_.physics_rate_hz;
+  std::size_t total = 0;
+  const int n_ticks = static_cast<int>(config_.physics_rate_hz);
+  for (int i = 0; i < n_ticks; ++i) {
+    const std::size_t before = probe_->count(20302, node);
+    harness_->tick();
+    const double in_tick = static_cast<double>(probe_->count(20302, node) - before);
+    EXPECT_LE(std::abs(in_tick - per_tick), 1.0) << "tick " << i;
+  }
+  total = probe_->count(20302, node);
+  EXPECT_NEAR(static_cast<double>(total), kRateHz, 1.0);
+  for (const SeenFrame& f : probe_->frames) {
+    if (f.source == node) {
+      EXPECT_EQ(f.frame.id >> 24, 3u) << "priority";
+    }
+  }
+  clear("babbling_node");
+  probe_->clear();
+  ticks_s(0.1);
+  EXPECT_EQ(probe_->count(20302, node), 0u);
+}
+
+TEST_F(FaultTest, BusLoadAddsLoadPercentToTheBusStatistics) {
+  make(false);
+  ticks_s(0.1);
+  auto load_percent = [this](int only_node) {
+    BusStatistics stats(
+        {config_.can.bitrate_bps, std::max(config_.can.data_bitrate_bps, config_.can.bitrate_bps),
+         config_.can.data_bitrate_bps > config_.can.bitrate_bps},
+        config_.can.load_stuffing);
+    for (const SeenFrame& f : probe_->frames) {
+      if (only_node < 0 || f.source == only_node) stats.add(f.frame);
+    }
+    return stats.take(1.0).load_percent;
+  };
+  probe_->clear();
+  ticks_s(1.0);
+  const double base = load_percent(-1);
+  inject("bus_load", {30.0});
+  const int node = bench().bus_load_node_id();
+  EXPECT_EQ(node, 125);
+  probe_->clear();
+  ticks_s(1.0);
+  const double filler = load_percent(node);
+  const double total = load_percent(-1);
+  std::printf("bus load: %.2f %% before, %.2f %% with bus_load 30 (filler alone %.2f %%)\n", base,
+              total, filler);
+  EXPECT_NEAR(filler, 30.0, 0.2);
+  EXPECT_NEAR(total - base, 30.0, 1.0);
+  for (const SeenFrame& f : probe_->frames) {
+    if (f.source == node) {
+      EXPECT_EQ(f.frame.id >> 24, 31u) << "lowest priority";
+    }
+  }
 }
 
 }  // namespace

@@ -167,6 +167,14 @@ int main(int argc, char** argv) {
                  static_cast<unsigned long long>(fc.counters().steps),
                  static_cast<unsigned long long>(fc.counters().commands_sent),
                  static_cast<unsigned long long>(fc.counters().commands_rejected));
+    std::fprintf(stderr,
+                 "hexa-fc: %llu restarts (RestartNode), %llu refused; %llu injected overruns; "
+                 "longest step %.3f ms; %llu NodeStatus on change\n",
+                 static_cast<unsigned long long>(fc.counters().restarts),
+                 static_cast<unsigned long long>(fc.counters().restarts_refused),
+                 static_cast<unsigned long long>(fc.counters().overruns_injected),
+                 static_cast<double>(fc.counters().max_step_ns) * 1e-6,
+                 static_cast<unsigned long long>(fc.counters().status_on_change));
     const fc_node::ArmingCounters& arming = fc.arming_counters();
     std::fprintf(
         stderr,

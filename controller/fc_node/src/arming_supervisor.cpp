@@ -57,6 +57,13 @@ void ArmingSupervisor::check(std::int64_t now_ns) {
   if (armed_ && rc_lost(now_ns)) enter(FailsafeReason::kRcLost, config_.rc_reaction);
 }
 
+void ArmingSupervisor::restart() {
+  ArmingCounters kept = counters_;
+  if (armed_) ++kept.disarmings;
+  *this = ArmingSupervisor(config_);
+  counters_ = kept;
+}
+
 bool ArmingSupervisor::imu_silent(std::int64_t now_ns) const {
   return !has_imu_ || now_ns - last_imu_ns_ > imu_timeout_ns_;
 }

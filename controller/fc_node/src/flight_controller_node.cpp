@@ -1,6 +1,7 @@
 #include "hilbench/fc_node/flight_controller_node.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "hilbench/can/nodes/acceptance_filters.hpp"
@@ -10,6 +11,7 @@
 #include "hilbench/controller/euler.hpp"
 #include "hilbench/dsdl/ardupilot/indication/SafetyState.hpp"
 #include "hilbench/dsdl/dronecan/sensors/rc/RCInput.hpp"
+#include "hilbench/dsdl/hilbench/debug/InjectOverrun.hpp"
 #include "hilbench/dsdl/hilbench/debug/LatencyTag.hpp"
 #include "hilbench/dsdl/uavcan/equipment/ahrs/MagneticFieldStrength2.hpp"
 #include "hilbench/dsdl/uavcan/equipment/ahrs/RawIMU.hpp"
@@ -18,6 +20,7 @@
 #include "hilbench/dsdl/uavcan/equipment/safety/ArmingStatus.hpp"
 #include "hilbench/dsdl/uavcan/protocol/GetNodeInfo.hpp"
 #include "hilbench/dsdl/uavcan/protocol/NodeStatus.hpp"
+#include "hilbench/dsdl/uavcan/protocol/RestartNode.hpp"
 
 namespace hilbench::fc_node {
 namespace {
@@ -26,10 +29,12 @@ namespace ahrs = dsdl::uavcan::equipment::ahrs;
 using can::TransferKind;
 using dsdl::ardupilot::indication::SafetyState;
 using dsdl::dronecan::sensors::rc::RCInput;
+using dsdl::hilbench::debug::InjectOverrun;
 using dsdl::uavcan::equipment::esc::RawCommand;
 using dsdl::uavcan::equipment::safety::ArmingStatus;
 using dsdl::uavcan::protocol::GetNodeInfo;
 using dsdl::uavcan::protocol::NodeStatus;
+using dsdl::uavcan::protocol::RestartNode;
 
 constexpr double kRadPerDeg = M_PI / 180.0;
 
@@ -40,6 +45,8 @@ constexpr can::Subscription kSubscriptions[] = {
     {TransferKind::kMessage, RCInput::kDefaultDataTypeId, RCInput::kSignature},
     {TransferKind::kMessage, ahrs::Solution::kDefaultDataTypeId, ahrs::Solution::kSignature},
     {TransferKind::kMessage, NodeStatus::kDefaultDataTypeId, NodeStatus::kSignature},
+    {TransferKind::kMessage, InjectOverrun::kDefaultDataTypeId, InjectOverrun::kSignature},
+    {TransferKind::kServiceRequest, RestartNode::kDefaultDataTypeId, RestartNode::kSignature},
 };
 
 constexpr double kDiscoveryRateHz = 10.0;  // one GetNodeInfo request per 100 ms
@@ -94,13 +101,19 @@ void FlightControllerNode::accept(const can::CanFrame& frame, std::int64_t now_n
   } else if (t->header.kind == TransferKind::kServiceResponse &&
              dtid == GetNodeInfo::kDefaultDataTypeId) {
     on_node_info(*t);
+  } else if (t->header.kind == TransferKind::kServiceRequest &&
+             dtid == RestartNode::kDefaultDataTypeId) {
+    on_restart_request(*t, now_ns);
+  } else if (t->header.kind == TransferKind::kMessage &&
+             dtid == InjectOverrun::kDefaultDataTypeId) {
+    on_inject_overrun(*t);
   }
 }
 
 std::vector<can::CanFilter> FlightControllerNode::acceptance_filters() const {
   std::vector<can::CanFilter> filters;
   for (const can::Subscription& s : kSubscriptions) {
-    filters.push_back(can::message_filter(s.data_type_id));
+    if (s.kind == TransferKind::kMessage) filters.push_back(can::message_filter(s.data_type_id));
   }
   filters.push_back(can::service_filter(config_.node_id));
   return filters;
@@ -227,7 +240,79 @@ void FlightControllerNode::on_node_info(const can::ReceivedTransfer& t) {
   }
 }
 
+void FlightControllerNode::on_restart_request(const can::ReceivedTransfer& t, std::int64_t now_ns) {
+  RestartNode::Request request;
+  if (!can::decode_transfer(t, request)) {
+    core_.count_decode_error();
+    return;
+  }
+  RestartNode::Response response;
+  response.ok = request.magic_number == RestartNode::Request::MAGIC_NUMBER;
+  // Answered before the restart, as a node does before it reboots.
+  core_.respond(t, response, now_ns);
+  if (!response.ok) {
+    ++counters_.restarts_refused;
+    return;
+  }
+  ++counters_.restarts;
+  restart_control(now_ns);
+}
+
+void FlightControllerNode::restart_control(std::int64_t now_ns) {
+  state_ = {};
+  output_ = {};
+  reference_ = {};
+  solution_ = {};
+  has_solution_ = false;
+  stick_angle_rad_.setZero();
+  stick_rate_rad_s_.setZero();
+  stick_time_ns_ = 0;
+  last_imu_timestamp_usec_ = 0;
+  imu_received_ = false;
+  throttle_fraction_ = 0.0;
+  thrust_n_ = 0.0;
+  arming_.restart();
+  rc_failsafe_ = false;
+  descending_ = false;
+  descend_yaw_rad_ = 0.0;
+  pending_stall_ns_ = 0;
+  // armed_at_last_poll_ is kept: a restart while armed is a disarm, announced at once.
+  core_.restart_uptime(now_ns);
+  announce_status(now_ns);
+}
+
+void FlightControllerNode::on_inject_overrun(const can::ReceivedTransfer& t) {
+  InjectOverrun msg;
+  if (!can::decode_transfer(t, msg)) {
+    core_.count_decode_error();
+    return;
+  }
+  pending_stall_ns_ = std::int64_t{std::min(msg.stall_ms, kMaxStallMs)} * 1'000'000;
+}
+
+void FlightControllerNode::announce_status(std::int64_t now_ns) {
+  const AnnouncedStatus now{health(), can::NodeMode::kOperational,
+                            vendor_status_code(arming_.failsafe())};
+  core_.set_status(now.health, now.mode, now.vendor);
+  if (now == announced_) return;
+  if (core_.publish_status_now(now_ns)) {
+    announced_ = now;
+    ++counters_.status_on_change;
+  }
+}
+
 const controller::FlightControlOutput& FlightControllerNode::step(std::int64_t now_ns) {
+  using SteadyClock = std::chrono::steady_clock;
+  const SteadyClock::time_point began = SteadyClock::now();
+  if (pending_stall_ns_ > 0) {
+    // Busy, not asleep: an overrun is the loop's own computation running long, so the thread
+    // keeps its CPU as it would.
+    const SteadyClock::time_point until = began + std::chrono::nanoseconds(pending_stall_ns_);
+    pending_stall_ns_ = 0;
+    while (SteadyClock::now() < until) {
+    }
+    ++counters_.overruns_injected;
+  }
   ++counters_.steps;
   arming_.check(now_ns);  // a step right after a silence must not fly on it
   controller::ThrustDemand thrust;
@@ -273,6 +358,10 @@ const controller::FlightControlOutput& FlightControllerNode::step(std::int64_t n
   } else {
     ++counters_.commands_rejected;
   }
+  announce_status(now_ns);
+  counters_.max_step_ns = std::max<std::int64_t>(
+      counters_.max_step_ns,
+      std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now() - began).count());
   return output_;
 }
 
@@ -284,7 +373,7 @@ can::NodeHealth FlightControllerNode::health() const {
 
 void FlightControllerNode::poll(std::int64_t now_ns) {
   arming_.check(now_ns);
-  core_.set_status(health(), can::NodeMode::kOperational, vendor_status_code(arming_.failsafe()));
+  announce_status(now_ns);  // before the regular schedule, which then waits its 2 ms
   core_.poll(now_ns);
   if (can::due(now_ns, next_discovery_ns_, kDiscoveryRateHz)) {
     constexpr std::int64_t kRetryAfterNs = 1'000'000'000;

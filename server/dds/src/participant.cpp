@@ -49,8 +49,13 @@ std::string transport_text(const frtps::TransportDescriptorInterface& descriptor
 
 DdsParticipant::DdsParticipant(int domain_id, const std::string& profiles_xml_path,
                                const std::string& participant_profile)
+    : DdsParticipant(domain_id, profiles_xml_path, participant_profile, DdsParticipantOptions{}) {}
+
+DdsParticipant::DdsParticipant(int domain_id, const std::string& profiles_xml_path,
+                               const std::string& participant_profile,
+                               const DdsParticipantOptions& options)
     : core_(std::make_shared<detail::ParticipantCore>(domain_id, profiles_xml_path,
-                                                      participant_profile)) {}
+                                                      participant_profile, options)) {}
 
 DdsParticipant::~DdsParticipant() = default;
 DdsParticipant::DdsParticipant(DdsParticipant&&) noexcept = default;
@@ -63,6 +68,8 @@ const std::string& DdsParticipant::profiles_xml_path() const { return core_->pro
 const std::string& DdsParticipant::participant_profile() const {
   return core_->participant_profile;
 }
+
+bool DdsParticipant::secure() const { return core_->secure; }
 
 ParticipantNetwork DdsParticipant::network() const {
   const fdds::DomainParticipantQos& qos = core_->participant->get_qos();

@@ -114,10 +114,12 @@ std::vector<ParticipantLocators> DiscoveryRecord::participants() const {
 }
 
 ParticipantCore::ParticipantCore(int domain_id_in, std::string profiles_xml_path_in,
-                                 std::string participant_profile_in)
+                                 std::string participant_profile_in,
+                                 const DdsParticipantOptions& options)
     : domain_id(domain_id_in),
       profiles_xml_path(std::move(profiles_xml_path_in)),
-      participant_profile(std::move(participant_profile_in)) {
+      participant_profile(std::move(participant_profile_in)),
+      secure(options.security.enabled) {
   if (domain_id < 0 || domain_id > kMaxDomainId) {
     throw std::runtime_error("DDS domain id " + std::to_string(domain_id) + " is outside 0.." +
                              std::to_string(kMaxDomainId) + " " + where());
@@ -144,6 +146,11 @@ ParticipantCore::ParticipantCore(int domain_id_in, std::string profiles_xml_path
     throw std::runtime_error("DDS profiles file " + profiles_xml_path +
                              " has no participant profile '" + participant_profile + "'");
   }
+  // DDS Security: the plugins and their files as participant properties (security.hpp); checks
+  // the files first, so a missing one is named here rather than deep in Fast DDS's log.
+  for (auto& [name, value] : security_properties(options.security)) {
+    qos.properties().properties().emplace_back(std::move(name), std::move(value));
+  }
   // The profile may pin a participant id (<participantID>); otherwise the lowest free one.
   ParticipantIds& ids = ParticipantIds::instance();
   if (qos.wire_protocol().participant_id >= 0) {
@@ -160,9 +167,15 @@ ParticipantCore::ParticipantCore(int domain_id_in, std::string profiles_xml_path
   participant = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos,
                                             &discovery, fdds::StatusMask::none());
   if (participant == nullptr) {
-    ids.release(domain_id, participant_id);
-    throw std::runtime_error("DDS participant could not be created on domain " +
-                             std::to_string(domain_id) + " " + where());
+    // Fast DDS 2.9 keeps the RTPS participant id of a participant its security plugins refused
+    // ("RTPSParticipant with the same ID already exists" for the next one on it): leave that id
+    // taken for the rest of the process.
+    if (!secure) {
+      ids.release(domain_id, participant_id);
+    }
+    throw std::runtime_error(
+        "DDS participant could not be created on domain " + std::to_string(domain_id) + " " +
+        where() + (secure ? " with DDS Security (Fast DDS's reason is in its log)" : ""));
   }
   publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -34,7 +34,8 @@ class DiscoveryRecord : public eprosima::fastdds::dds::DomainParticipantListener
 
 class ParticipantCore {
  public:
-  ParticipantCore(int domain_id, std::string profiles_xml_path, std::string participant_profile);
+  ParticipantCore(int domain_id, std::string profiles_xml_path, std::string participant_profile,
+                  const DdsParticipantOptions& options = {});
   ~ParticipantCore();
   ParticipantCore(const ParticipantCore&) = delete;
   ParticipantCore& operator=(const ParticipantCore&) = delete;
@@ -50,6 +51,7 @@ class ParticipantCore {
   int participant_id = -1;  ///< RTPS participant id (ports 7410 + 250 d + 2 id, 7411 + ...)
   std::string profiles_xml_path;
   std::string participant_profile;
+  bool secure = false;  ///< made with DDS Security
   DiscoveryRecord discovery;
   eprosima::fastdds::dds::DomainParticipant* participant = nullptr;
   eprosima::fastdds::dds::Publisher* publisher = nullptr;

@@ -44,7 +44,8 @@ struct VehiclePoint {
 
 struct BenchClient::Impl {
   explicit Impl(const BenchClientOptions& o)
-      : options(o), participant(o.domain_id, o.profiles_file, o.participant_profile) {}
+      : options(o),
+        participant(o.domain_id, o.profiles_file, o.participant_profile, o.participant_options) {}
 
   BenchClientOptions options;
   mutable std::mutex mutex;

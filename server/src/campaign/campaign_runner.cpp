@@ -24,6 +24,12 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+/// hilbench::COMMAND_ADVANCE (Command.idl): the kind after SET_REFERENCE_PROGRAM.
+constexpr int kCommandAdvance = static_cast<int>(hilbench::COMMAND_SET_REFERENCE_PROGRAM) + 1;
+
+Clock::duration wall(double seconds) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+}
 constexpr const char* kAxes[] = {"pitch", "roll", "yaw"};
 
 void flatten(const YAML::Node& node, const std::string& prefix,
@@ -71,6 +77,11 @@ class RunExecution {
                      const std::array<double, 6>& values = {}, const std::string& text = {});
   void alive() const;
   void sleep_until(Clock::time_point t) const;
+  /// Until bench time base_s + offset_s: a real-time bench keeps pace with the wall clock, so
+  /// by the wall clock from wall_base; a lockstep bench by ADVANCE.
+  void wait_until(double base_s, Clock::time_point wall_base, double offset_s);
+  /// Lockstep: ADVANCE by seconds of bench time (at least one physics tick's worth).
+  void advance(double seconds);
 
   const CampaignSpec& campaign_;
   const RunPlan& plan_;
@@ -78,6 +89,10 @@ class RunExecution {
   const RunnerOptions& options_;
   std::string bench_;
   const std::function<void(const std::string&)>& progress_;
+  double bench_now_s_ = 0.0;  ///< the bench time of the latest answer (lockstep: the bench's now)
+
+ public:
+  std::vector<std::string> notes_;  ///< for the run's notes
 };
 
 void RunExecution::alive() const {
@@ -96,6 +111,23 @@ void RunExecution::sleep_until(Clock::time_point t) const {
   }
 }
 
+void RunExecution::advance(double seconds) {
+  if (seconds < 1e-4) return;
+  const CommandAnswer a = must(kCommandAdvance, "ADVANCE " + std::to_string(seconds) + " s", {},
+                               {seconds});
+  if (const std::size_t at = a.message.find("to t = "); at != std::string::npos) {
+    bench_now_s_ = std::strtod(a.message.c_str() + at + 7, nullptr);
+  }
+}
+
+void RunExecution::wait_until(double base_s, Clock::time_point wall_base, double offset_s) {
+  if (options_.lockstep) {
+    advance(base_s + offset_s - bench_now_s_);
+  } else {
+    sleep_until(wall_base + wall(offset_s));
+  }
+}
+
 CommandAnswer RunExecution::must(int kind, const std::string& what, const std::string& name,
                                  const std::array<double, 6>& values, const std::string& text) {
   const CommandAnswer a =
@@ -105,6 +137,7 @@ CommandAnswer RunExecution::must(int kind, const std::string& what, const std::s
     throw BenchLost(what + ": " + a.message);
   }
   if (!a.accepted) throw RunError(what + " refused by bench " + bench_ + ": " + a.message);
+  bench_now_s_ = std::max(bench_now_s_, a.bench_time_s);
   return a;
 }
 
@@ -114,6 +147,19 @@ RunResult RunExecution::execute(RunResult r) {
   must(hilbench::COMMAND_RESET, "RESET");
   must(hilbench::COMMAND_CLEAR_FAULT, "CLEAR_FAULT all", "all");
   must(hilbench::COMMAND_SET_PARAMETER, "SET_PARAMETER (the bench's startup configuration)");
+  // The flight controller starts afresh too (uavcan.protocol.RestartNode, the fc_restart
+  // action): its estimator and integrators would otherwise carry the previous run over (after
+  // a crash, a tilted estimate flies the next run away). A bench that cannot restart it says
+  // so in a note.
+  {
+    const CommandAnswer a = client_.command(bench_, hilbench::COMMAND_INJECT_FAULT, "fc_restart",
+                                            {}, {}, options_.command_timeout_s);
+    if (!a.answered) alive();
+    if (a.answered && !a.accepted) {
+      notes_.push_back("the flight controller was not restarted before the run: " + a.message);
+    }
+    if (a.accepted) wait_until(a.bench_time_s, Clock::now(), options_.fc_restart_s);
+  }
   // Level, at the altitude the pilot has, until the first step: not the configured signals.
   must(hilbench::COMMAND_SET_REFERENCE_PROGRAM, "SET_REFERENCE_PROGRAM (level)", {}, {},
        encode_step_reference(StepReference{}));
@@ -122,26 +168,27 @@ RunResult RunExecution::execute(RunResult r) {
     must(hilbench::COMMAND_SET_PARAMETER, "SET_PARAMETER " + key + "=" + value, key, {}, value);
   }
   const CommandAnswer armed = must(hilbench::COMMAND_ARM, "ARM");
-  // The flight controller takes over once it sees the arm switch: wait for its armed report.
-  const auto arm_deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                         std::chrono::duration<double>(options_.arm_timeout_s));
+  // The flight controller takes over once it sees the arm switch: wait for its armed report
+  // (a lockstep bench runs meanwhile in 0.1 s advances, arm_timeout_s of bench time at most).
+  const auto arm_deadline = Clock::now() + wall(options_.arm_timeout_s);
+  const double arm_limit_s = armed.bench_time_s + options_.arm_timeout_s;
   while (true) {
     const RunTelemetry t = client_.capture(bench_);
     const bool fc_armed = std::any_of(
         t.attitude.begin(), t.attitude.end(),
         [&](const AttitudeSample& s) { return s.t_s >= armed.bench_time_s && s.fc_armed; });
     if (fc_armed) break;
-    if (Clock::now() > arm_deadline) {
+    const bool late = options_.lockstep ? bench_now_s_ > arm_limit_s : Clock::now() > arm_deadline;
+    if (late) {
       throw RunError("the flight controller did not report armed within " +
                      std::to_string(options_.arm_timeout_s) + " s of ARM (is it running on bench " +
                      bench_ + "'s bus?)");
     }
     alive();
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (options_.lockstep) advance(0.1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(options_.lockstep ? 20 : 50));
   }
-  sleep_until(Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(options_.settle_s)));
+  wait_until(bench_now_s_, Clock::now(), options_.settle_s);
 
   std::vector<StepTiming> timings;
   for (const StepSpec& step : run.steps) {
@@ -179,8 +226,7 @@ RunResult RunExecution::execute(RunResult r) {
                      [](const Action& a, const Action& b) { return a.at_s < b.at_s; });
     for (const Action& a : actions) {
       if (a.at_s >= step.duration_s) continue;  // cleared with the run
-      sleep_until(wall_start + std::chrono::duration_cast<Clock::duration>(
-                                   std::chrono::duration<double>(a.at_s)));
+      wait_until(timing.start_s, wall_start, a.at_s);
       const std::string name(fault_info(a.fault->kind).name);
       if (a.inject) {
         must(hilbench::COMMAND_INJECT_FAULT, "INJECT_FAULT " + name, name, a.fault->values,
@@ -189,8 +235,7 @@ RunResult RunExecution::execute(RunResult r) {
         must(hilbench::COMMAND_CLEAR_FAULT, "CLEAR_FAULT " + name, name);
       }
     }
-    sleep_until(wall_start + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(step.duration_s)));
+    wait_until(timing.start_s, wall_start, step.duration_s);
     for (const FaultSpec& f : step.faults) {
       const std::optional<double> at = client_.event_time(
           bench_, "fault_injected", std::string(fault_info(f.kind).name), timing.start_s);
@@ -220,6 +265,7 @@ RunResult RunExecution::execute(RunResult r) {
   write_telemetry_csv((folder / "telemetry.csv").string(), telemetry);
   if (options_.after_run) options_.after_run(fs::absolute(folder).string());
   r.status = all ? RunStatus::kPassed : RunStatus::kFailed;
+  for (std::string& n : notes_) r.notes.push_back(std::move(n));
   return r;
 }
 
@@ -344,7 +390,7 @@ CampaignResult CampaignRunner::run() {
         r.seed = plan.seed;
         r.parameters = plan.parameters;
         r.bench_id = bench;
-        r.mode = "realtime";
+        r.mode = options_.lockstep ? "lockstep" : "realtime";
         r.run_folder = "runs/" + plan.run_id;
         r.status = RunStatus::kRunning;
         r.started_unix_s =

@@ -91,6 +91,12 @@ struct RealtimeConfig {
   int cpu = -1;             ///< the CPU the loop thread is pinned to; -1 = no pinning
   RealtimeOverrunPolicy overrun_policy = RealtimeOverrunPolicy::kCatchUp;
   int max_catch_up_ticks = 20;  ///< 1..1000
+  /// serve --lockstep: bench time moves only by ADVANCE, as fast as the CPU and the flight
+  /// controller allow (docs/realtime-bench.md, "Lockstep benches").
+  bool lockstep = false;
+  /// Lockstep: how long (wall clock) the bench waits for the flight controller's answer to the
+  /// IMU sample its loop runs on before it steps on without it.
+  double lockstep_fc_wait_s = 0.5;
 };
 
 /// Rates of the real-time bench's published telemetry (DDS), in bench time.
@@ -102,12 +108,25 @@ struct TelemetryConfig {
   double status_rate_hz = 1.0;           ///< bench status
 };
 
+/// DDS Security of the bench's participant (docs/dds-security.md); relative paths: to the config
+/// directory. The files are checked where the participant is made (dds_security_config.hpp).
+struct DdsSecurityConfig {
+  bool enabled = false;
+  std::string identity_ca = "dds/security/ca.pem";
+  std::string identity_certificate = "dds/security/bench0.pem";
+  std::string private_key = "dds/security/bench0.key";
+  std::string permissions_ca = "dds/security/ca.pem";
+  std::string governance = "dds/security/governance.p7s";
+  std::string permissions = "dds/security/permissions_bench0.p7s";
+};
+
 /// The bench's DDS participant.
 struct DdsConfig {
   int domain_id = 0;                               ///< 0..232
   std::string bench_id = "bench0";                 ///< 1..31 of [A-Za-z0-9_-]; names the bench
   std::string profiles_file = "dds/profiles.xml";  ///< relative: to the config directory
   std::string participant_profile = "hilbench_loopback";
+  DdsSecurityConfig security{};
 };
 
 /// Run recording of the real-time bench.

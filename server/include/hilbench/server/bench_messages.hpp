@@ -41,6 +41,7 @@ enum class BenchCommandKind : std::uint8_t {
   kInjectFault,          ///< fault: kind, values, target (fault_state.hpp says what each does)
   kClearFault,           ///< fault: kind, or all
   kSetReferenceProgram,  ///< reference: one campaign step's references, timed from this tick
+  kAdvance,              ///< lockstep: values[0] seconds of bench time to run (realtime_bench.hpp)
 };
 
 /// A command that passed validation, for the real-time thread.
@@ -55,6 +56,7 @@ struct BenchCommand {
 
 struct CommandOutcome {
   std::uint32_t id = 0;
+  std::int64_t sim_ns = 0;  ///< the bench time at which it was applied (the ack's stamp)
   bool done = false;
   std::array<char, 160> message{};
 };

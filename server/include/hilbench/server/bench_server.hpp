@@ -34,7 +34,8 @@ class BenchServer {
   /// A fresh command ID for front ends that have none of their own.
   std::uint32_t next_command_id() { return next_id_.fetch_add(1) + 1; }
 
-  /// Blocks until stop, SHUTDOWN, or duration_s of bench time (0: no limit).
+  /// Blocks until stop, SHUTDOWN, or duration_s of bench time (0: no limit). A lockstep bench
+  /// (realtime.lockstep) runs only by ADVANCE and is held in between (realtime_bench.hpp).
   /// on_scheduled hears the real-time scheduling outcome once, from the real-time thread.
   void run(const std::atomic<bool>& stop, double duration_s,
            const std::function<void(const plant::SchedulingOutcome&)>& on_scheduled = {});
@@ -46,6 +47,8 @@ class BenchServer {
   BenchPump& pump() { return pump_; }
   const plant::SchedulingOutcome& scheduling() const { return scheduling_; }
   std::string run_folder() const { return last_folder_; }
+  /// Wall clock (CLOCK_MONOTONIC) since run() began; 0 before (any thread).
+  double wall_time_s() const;
 
  private:
   const BenchConfig& config_;
@@ -58,6 +61,7 @@ class BenchServer {
   plant::SchedulingOutcome scheduling_{};
   std::string last_folder_;
   double wall_s_ = 0.0;
+  std::atomic<std::int64_t> started_ns_{0};
 };
 
 }  // namespace hilbench::server

@@ -24,6 +24,9 @@
 //                     message when one is wrong, REFUSED "not implemented yet" for the faults
 //                     this bench cannot inject yet (fault_implemented())
 //   CLEAR_FAULT       name a fault's name or "all"
+//   ADVANCE           values[0] seconds of bench time in (0, 3600] (INVALID otherwise); REFUSED on
+//                     a real-time bench (realtime.lockstep false); the real-time thread refuses a
+//                     second one while one runs and answers DONE when the target is reached
 // A model change builds a new plant/disturbance model here and hands it to the real-time thread.
 #include <array>
 #include <cstdint>
@@ -55,6 +58,7 @@ enum class CommandKindCode : int {
   kClearFault,
   kSetParameter,
   kSetReferenceProgram,
+  kAdvance,
 };
 /// The prefixes of the keys SET_PARAMETER may change: the bench's own model (the flight
 /// controller's configuration is its process's, out of the bench's reach).

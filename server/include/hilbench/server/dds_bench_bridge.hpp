@@ -18,6 +18,7 @@
 #include <mutex>
 #include <string>
 
+#include "hilbench/dds/security.hpp"
 #include "hilbench/server/bench_server.hpp"
 
 namespace hilbench::server {
@@ -25,8 +26,10 @@ namespace hilbench::server {
 class DdsBenchBridge final : public BenchObserver {
  public:
   /// Throws std::runtime_error when the participant cannot be made (names file and profile).
+  /// participant_options: DDS Security (dds_security_config.hpp makes them from dds.security).
   DdsBenchBridge(BenchServer& server, const BenchConfig& config, const std::string& profiles_path,
-                 const std::string& bus);
+                 const std::string& bus,
+                 const dds::DdsParticipantOptions& participant_options = {});
   ~DdsBenchBridge() override;
 
   void on_telemetry(const TelemetrySample& s) override;

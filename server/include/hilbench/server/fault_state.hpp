@@ -41,6 +41,21 @@
 //                    is cleared still go out at their due time.
 //   bus_off          for duration_s of bench time the nodes send nothing (send() refuses) and
 //                    receive nothing, then recover by themselves (an event says so)
+//   babbling_node    a node no device uses (RealtimeBench::babbling_node_id(), 126 unless
+//                    taken) sends rate_hz single-frame hilbench.debug.BusFiller messages a second
+//                    at the priority given, within one frame per tick of rate_hz * elapsed time
+//   bus_load         another unused node (bus_load_node_id(), 125) sends BusFiller frames of
+//                    priority 31 whose bus time (can.bitrate_bps, can.data_bitrate_bps,
+//                    can.load_stuffing: as the bus statistics count it) fills load_percent of
+//                    every tick, on top of the traffic already there
+//   fc_restart       one-shot: the bench's maintenance node (maintenance_node_id(), 127 as the
+//                    DroneCAN GUI tool) sends uavcan.protocol.RestartNode with the DSDL's magic
+//                    number to can.fc_node_id in the tick that applies it; the response shows as
+//                    the event fc_restart_response. Not left active (CLEAR_FAULT: "was not active")
+//   fc_overrun       one-shot: the maintenance node sends hilbench.debug.InjectOverrun {stall_ms}
+//                    (a broadcast); a flight controller that knows it stalls its next loop
+// The bus-traffic and flight-controller faults are frames from other nodes than the vehicle's:
+// the frame faults and bus_off do not act on them.
 // The CAN log (frames()) records the wire: a dropped sent frame is not in it, a dropped received
 // one is.
 #include <Eigen/Core>
@@ -97,6 +112,14 @@ class FaultState {
   /// Applies the sensor faults to an IMU sample; false when nothing is to be sent (imu_silent).
   bool apply_imu(plant::ImuSample& sample);
   void apply_mag(Eigen::Vector3d& field_body_gauss) const;
+
+  // -- bus traffic (valid while the kind is active)
+  double babbling_rate_hz() const { return commands_[index(FaultKind::kBabblingNode)].values[0]; }
+  std::uint8_t babbling_priority() const;
+  /// load_percent / 100.
+  double bus_load_fraction() const {
+    return commands_[index(FaultKind::kBusLoad)].values[0] / 100.0;
+  }
 
   // -- CAN frames
   bool bus_off() const { return active(FaultKind::kBusOff); }

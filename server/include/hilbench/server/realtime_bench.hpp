@@ -43,6 +43,10 @@
 namespace boost::asio {
 class io_context;
 }
+namespace hilbench::can {
+class MaintenanceClient;
+class FillerTraffic;
+}  // namespace hilbench::can
 
 namespace hilbench::server {
 
@@ -86,6 +90,26 @@ class RealtimeBench {
   /// One physics tick; on the real-time thread.
   void tick(const plant::TickTiming& timing);
 
+  // -- lockstep (realtime.lockstep, serve --lockstep): the bench thread, between ticks. Bench
+  // time moves only by ADVANCE; nothing here allocates, locks or logs either.
+  bool lockstep() const { return lockstep_; }
+  /// True while an ADVANCE has bench time left to run (tick() again); once its target is
+  /// reached, answers it (DONE "advanced to t = <s> s", stamped with that time) and is false.
+  bool advance_pending();
+  /// The bench held between ADVANCEs: adopts a handed-over model, applies the waiting commands
+  /// (at most 4, as a tick would) and polls the bus, all at the bench time it is held at; the
+  /// plant does not move and no sensor publishes.
+  void hold();
+  /// After a tick that sent the IMU sample on which the flight controller's loop runs (every
+  /// round(sensors.imu.rate_hz / controller.rate_hz)-th sample it received, counted as hexa-fc
+  /// counts them; the phase re-learnt from its LatencyTags): polls the bus until the tag that
+  /// answers that sample arrives, at most realtime.lockstep_fc_wait_s of wall clock. Not before
+  /// the flight controller's first tag, nor after a timeout until it is heard again; a timeout
+  /// is counted and emits "lockstep_fc_timeout" (once per burst).
+  void wait_for_flight_controller();
+  std::uint64_t lockstep_fc_waits() const { return fc_waits_; }
+  std::uint64_t lockstep_fc_timeouts() const { return fc_timeouts_; }
+
   // -- any thread
   bool shutdown_requested() const { return shutdown_.load(std::memory_order_acquire); }
   /// Bench time of the last tick.
@@ -116,6 +140,11 @@ class RealtimeBench {
   /// The loop's state (plant, actuators): after the real-time thread stopped, or between ticks.
   const plant::LockstepState& loop_state() const { return state_; }
   const FaultState& faults() const { return *faults_; }
+  /// Node IDs of the fault layer's own senders (fault_state.hpp): 127, 126, 125 unless the
+  /// configuration gives one of them to a device (then the next lower free one).
+  std::uint8_t maintenance_node_id() const;
+  std::uint8_t babbling_node_id() const;
+  std::uint8_t bus_load_node_id() const;
   std::uint64_t ticks() const { return ticks_; }
   std::uint64_t rx_frames() const { return rx_frames_; }
   /// Items the full output queues refused (the consumer fell behind).
@@ -130,6 +159,15 @@ class RealtimeBench {
   struct LoopPort;
   void apply(const BenchCommand& command);
   void apply_fault(const BenchCommand& command);
+  void apply_advance(const BenchCommand& command);
+  /// Lockstep: a LatencyTag of the flight controller answering the sample of imu_usec.
+  void on_fc_tag(std::uint64_t imu_usec);
+  /// Lockstep: an IMU sample went out (sample_ns its timestamp).
+  void on_imu_lockstep(std::int64_t sample_ns);
+  /// fc_restart / fc_overrun: the request goes out now; false when the transport refused it.
+  bool send_fc_fault(const FaultCommand& fault);
+  /// babbling_node and bus_load: this tick's frames.
+  void run_fault_traffic();
   /// Hands the ESC faults of FaultState to the ESC nodes.
   void sync_esc_faults();
   void adopt_pending_simulation();
@@ -151,6 +189,10 @@ class RealtimeBench {
   std::unique_ptr<FrameTap> tap_;  ///< the bench's transport, tapped or not
   std::unique_ptr<FaultState> faults_;
   std::unique_ptr<FaultTransport> fault_link_;  ///< in front of tap_: the transport the nodes use
+  // Other nodes than the vehicle's, on tap_ directly (no frame faults, no bus_off):
+  std::unique_ptr<can::MaintenanceClient> maintenance_;  ///< fc_restart, fc_overrun
+  std::unique_ptr<can::FillerTraffic> babbler_;          ///< babbling_node
+  std::unique_ptr<can::FillerTraffic> loader_;           ///< bus_load
   // Models: the initial one is owned here for the bench's life; installed ones are owned
   // through these pointers (pending: handed over, not adopted yet; retired: replaced, to be
   // freed by the command thread). At most one of each at a time (install refuses otherwise).
@@ -188,6 +230,23 @@ class RealtimeBench {
   std::uint16_t fc_vendor_status_ = 0;
   bool fc_arming_heard_ = false;
   bool fc_armed_ = false;
+  // lockstep (the bench thread only)
+  bool lockstep_ = false;
+  bool advance_active_ = false;
+  std::uint32_t advance_id_ = 0;
+  std::uint64_t advance_target_tick_ = 0;
+  std::uint64_t fc_divider_ = 1;   ///< IMU samples per flight controller step (hexa-fc's rule)
+  std::uint64_t fc_phase_ = 0;     ///< it steps on the samples with index % divider == phase
+  std::uint64_t imu_emitted_ = 0;  ///< IMU samples sent, counted from 1 as hexa-fc counts
+  /// The last samples sent: (timestamp usec, index), to re-learn the phase from a tag.
+  std::array<std::array<std::uint64_t, 2>, 64> imu_ring_{};
+  bool fc_answering_ = false;  ///< a tag heard, and no timeout since
+  bool fc_wait_ = false;       ///< waiting for the answer to the sample of fc_wait_usec_
+  std::uint64_t fc_wait_usec_ = 0;
+  std::uint64_t fc_wait_index_ = 0;
+  bool fc_timeout_reported_ = false;
+  std::uint64_t fc_waits_ = 0;
+  std::uint64_t fc_timeouts_ = 0;
 };
 
 }  // namespace hilbench::server

@@ -98,7 +98,39 @@ class NodeCore {
   const ReceivedTransfer* accept(const CanFrame& frame, std::int64_t now_ns);
 
   /// NodeStatus when a second has passed since the last one (the first at the first call).
+  /// A regular one due less than kMinStatusPeriodNs after publish_status_now() waits until
+  /// that much time has passed (the schedule itself is kept).
   void poll(std::int64_t now_ns);
+  /// NodeStatus now, outside the 1 Hz schedule: for a node that announces a change of its
+  /// health, mode or vendor status at once. The DSDL (uavcan.protocol.NodeStatus,
+  /// MIN_BROADCASTING_PERIOD_MS = 2) allows at most one every 2 ms: false, and nothing sent,
+  /// when the last one went out less than that ago (the caller tries again later). Nodes that
+  /// never call it keep the plain 1 Hz schedule.
+  bool publish_status_now(std::int64_t now_ns);
+  /// Sends a service response of a generated DSDL type T to the request it answers (same
+  /// transfer ID and priority, back to its source). False if the frame was refused.
+  template <typename T>
+  bool respond(const ReceivedTransfer& request, const T& response, std::int64_t now_ns) {
+    std::array<std::uint8_t, T::kMaxBytes + 1> payload{};
+    const std::size_t n = encode(response, std::span<std::uint8_t>(payload), !can_fd_);
+    return send_transfer(TransferKind::kServiceResponse, request.header.data_type_id, T::kSignature,
+                         request.header.priority, request.header.source_node_id,
+                         std::span<const std::uint8_t>(payload.data(), n), now_ns,
+                         request.header.transfer_id);
+  }
+  /// Sends a service request of a generated DSDL type T (T = the service's Request, S = the
+  /// service for its ID and signature) to destination. False if the frame was refused.
+  template <typename S, typename T>
+  bool request(std::uint8_t destination, const T& request_value, std::uint8_t priority_level,
+               std::int64_t now_ns) {
+    std::array<std::uint8_t, T::kMaxBytes + 1> payload{};
+    const std::size_t n = encode(request_value, std::span<std::uint8_t>(payload), !can_fd_);
+    return send_transfer(TransferKind::kServiceRequest, S::kDefaultDataTypeId, S::kSignature,
+                         priority_level, destination,
+                         std::span<const std::uint8_t>(payload.data(), n), now_ns, -1);
+  }
+  /// DSDL uavcan.protocol.NodeStatus MIN_BROADCASTING_PERIOD_MS.
+  static constexpr std::int64_t kMinStatusPeriodNs = 2'000'000;
 
   /// Encodes and sends a message of a generated DSDL type T with its default data type ID.
   template <typename T>
@@ -122,6 +154,12 @@ class NodeCore {
   std::uint8_t last_transfer_id() const { return last_transfer_id_; }
   const RxCounters& reassembly_counters() const { return reassembler_.counters(); }
   void count_decode_error() { ++counters_.rx_decode_errors; }
+  /// Uptime counts from now_ns again, as after a reboot (DSDL NodeStatus: "other nodes may
+  /// detect that a remote node has restarted when this value goes backwards").
+  void restart_uptime(std::int64_t now_ns) {
+    started_ = true;
+    start_ns_ = now_ns;
+  }
   /// Uptime as NodeStatus reports it (whole seconds since the first poll).
   std::uint32_t uptime_s(std::int64_t now_ns) const;
 
@@ -133,6 +171,7 @@ class NodeCore {
                      std::span<const std::uint8_t> payload, std::int64_t now_ns,
                      int response_transfer_id);
   void answer_node_info(const ReceivedTransfer& request, std::int64_t now_ns);
+  bool publish_status(std::int64_t now_ns);
   std::optional<std::uint64_t> signature_of(TransferKind kind, std::uint16_t data_type_id) const;
 
   NodeIdentity identity_;
@@ -150,6 +189,8 @@ class NodeCore {
   bool started_ = false;
   std::int64_t start_ns_ = 0;
   std::int64_t next_status_ns_ = 0;
+  bool status_sent_ = false;
+  std::int64_t last_status_ns_ = 0;  ///< when the last NodeStatus went out (status_sent_)
   ReceivedTransfer last_{};
   /// Frames of the transfer being sent: a member, so that a send does not clear 6.5 kB of stack.
   std::array<CanFrame, kMaxTransferFrames> tx_frames_{};

@@ -47,6 +47,10 @@ class ArmingSupervisor {
   void on_arm_switch(std::int64_t now_ns, std::uint16_t pwm_us);
   /// The time-based triggers (IMU and RC silence).
   void check(std::int64_t now_ns);
+  /// As after power-up (a RestartNode): disarmed, no failsafe latched, no switch position, IMU
+  /// or RC frame seen yet, so arming takes a fresh low-then-high edge. The counters are kept
+  /// (they describe the process, not the control state).
+  void restart();
 
   bool armed() const { return armed_; }
   FailsafeReason failsafe() const { return failsafe_; }

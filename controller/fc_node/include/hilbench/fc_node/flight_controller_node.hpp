@@ -16,7 +16,18 @@
 //        safety.ArmingStatus and ardupilot.indication.SafetyState (SAFETY_OFF) at 2 Hz, and
 //        ArmingStatus at once at the first poll() after a disarm
 //        NodeStatus at 1 Hz (priority 31), GetNodeInfo answered; health and vendor status code
-//        say the failsafe (hilbench/fc_node/failsafe.hpp)
+//        say the failsafe (hilbench/fc_node/failsafe.hpp). Also at once, outside the 1 Hz
+//        schedule, when the failsafe latches or ends or the health or mode changes (in the
+//        poll() or step() that saw it), but never twice within the DSDL's
+//        MIN_BROADCASTING_PERIOD_MS (2 ms): a change inside that window goes out when it ends
+//   services: uavcan.protocol.RestartNode (5) answered ok = true when the magic number is
+//        right (false otherwise, nothing done); then the control state restarts as at power-up:
+//        estimator, compensator and integrators, references and sticks, the arming supervisor
+//        (disarmed, failsafe latch cleared, no switch position seen: arming needs the switch
+//        low, then high, again), NodeStatus uptime from 0. Kept: the node ID, the transfer-ID
+//        counters, the nodes discovered and every counter
+//   fault hook: hilbench.debug.InjectOverrun (20301) makes the next step() busy-wait stall_ms
+//        (at most kMaxStallMs) before it computes: an overrun of the loop, on the loop's thread
 //   arming and failsafe: hilbench/fc_node/arming_supervisor.hpp (rising edge of the arm switch;
 //        IMU silence, RC silence and the receiver's failsafe flag while armed; latched until
 //        re-armed). In level_and_descend the references are roll = pitch = 0 and the yaw
@@ -88,6 +99,11 @@ struct FlightControllerCounters {
   std::uint64_t rejected_samples = 0;  ///< sensor values NaN/Inf (unknown) or not a rotation
   std::uint64_t node_info_requests = 0;
   std::uint64_t node_info_responses = 0;
+  std::uint64_t restarts = 0;           ///< RestartNode requests obeyed
+  std::uint64_t restarts_refused = 0;   ///< ... refused (wrong magic number)
+  std::uint64_t overruns_injected = 0;  ///< InjectOverrun stalls served
+  std::uint64_t status_on_change = 0;   ///< NodeStatus sent at once on a change
+  std::int64_t max_step_ns = 0;         ///< the longest step() (steady clock), stalls included
 };
 
 class FlightControllerNode {
@@ -135,6 +151,7 @@ class FlightControllerNode {
     return {discovered_.data(), discovered_count_};
   }
   static constexpr std::size_t kMaxDiscoveredNodes = 32;
+  static constexpr std::uint16_t kMaxStallMs = 1000;
   const can::NodeCore& core() const { return core_; }
   const FlightControllerNodeConfig& config() const { return config_; }
 
@@ -145,6 +162,13 @@ class FlightControllerNode {
   void on_solution(const can::ReceivedTransfer& t);
   void on_node_status(const can::ReceivedTransfer& t);
   void on_node_info(const can::ReceivedTransfer& t);
+  void on_restart_request(const can::ReceivedTransfer& t, std::int64_t now_ns);
+  void on_inject_overrun(const can::ReceivedTransfer& t);
+  /// Everything a power-up starts afresh (RestartNode).
+  void restart_control(std::int64_t now_ns);
+  /// Hands the current health, mode and failsafe code to NodeStatus, and publishes it at once
+  /// when it differs from what went out last (within the DSDL's minimum period).
+  void announce_status(std::int64_t now_ns);
 
   FlightControllerNodeConfig config_;
   const controller::FlightControlStack& stack_;
@@ -171,6 +195,14 @@ class FlightControllerNode {
   std::array<DiscoveredNode, kMaxDiscoveredNodes> discovered_{};
   std::size_t discovered_count_ = 0;
   FlightControllerCounters counters_{};
+  struct AnnouncedStatus {
+    can::NodeHealth health = can::NodeHealth::kOk;
+    can::NodeMode mode = can::NodeMode::kOperational;
+    std::uint16_t vendor = 0;
+    friend bool operator==(const AnnouncedStatus&, const AnnouncedStatus&) = default;
+  };
+  AnnouncedStatus announced_{};        ///< what the last NodeStatus on change said
+  std::int64_t pending_stall_ns_ = 0;  ///< InjectOverrun: the next step() waits this long
 };
 
 }  // namespace hilbench::fc_node

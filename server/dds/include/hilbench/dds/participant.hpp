@@ -28,6 +28,14 @@
 // (Fast DDS's factory is itself a static and may be gone first). Make every participant of the
 // process through this class: it hands out the RTPS participant ids (participant_core.cpp), and
 // Fast DDS 2.9 crashes when a second participant asks for an id already in use.
+//
+// DDS Security (security.hpp, docs/dds-security.md): DdsParticipantOptions::security.enabled adds
+// the builtin plugins' properties to the profile's QoS. The files are checked first (a missing or
+// unreadable one throws naming the option and the file); a participant Fast DDS then refuses
+// (a bad certificate, a governance or permissions document that fails its signature or does not
+// parse, permissions that do not allow the domain) throws "could not be created ... with DDS
+// Security" (Fast DDS's own message goes to its log on stderr). With security on, make_writer /
+// make_reader on a topic the permissions do not allow throw like any refused entity.
 #include <functional>
 #include <memory>
 #include <string>
@@ -36,6 +44,7 @@
 
 #include "hilbench/dds/participant_network.hpp"
 #include "hilbench/dds/reader.hpp"
+#include "hilbench/dds/security.hpp"
 #include "hilbench/dds/writer.hpp"
 
 namespace eprosima::fastdds::dds {
@@ -61,6 +70,8 @@ class DdsParticipant {
  public:
   DdsParticipant(int domain_id, const std::string& profiles_xml_path,
                  const std::string& participant_profile = "hilbench_loopback");
+  DdsParticipant(int domain_id, const std::string& profiles_xml_path,
+                 const std::string& participant_profile, const DdsParticipantOptions& options);
   ~DdsParticipant();
   DdsParticipant(DdsParticipant&&) noexcept;
   DdsParticipant& operator=(DdsParticipant&&) noexcept;
@@ -97,6 +108,8 @@ class DdsParticipant {
   int domain_id() const;
   const std::string& profiles_xml_path() const;
   const std::string& participant_profile() const;
+  /// Whether the participant runs with DDS Security (DdsParticipantOptions::security.enabled).
+  bool secure() const;
 
   /// Transports, initial peers and locators as configured by the profile (participant_network.hpp).
   ParticipantNetwork network() const;

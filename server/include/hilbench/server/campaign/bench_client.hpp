@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "hilbench/dds/security.hpp"
 #include "hilbench/server/campaign/run_telemetry.hpp"
 
 namespace hilbench::server::campaign {
@@ -23,7 +24,8 @@ struct BenchClientOptions {
   int domain_id = 0;
   std::string profiles_file;
   std::string participant_profile = "hilbench_loopback";
-  std::string sender = "hilbench-campaign";  ///< names the runner in commands and acks
+  std::string sender = "hilbench-campaign";        ///< names the runner in commands and acks
+  dds::DdsParticipantOptions participant_options;  ///< DDS Security (dds_security_config.hpp)
 };
 
 /// A bench as its latest bench_status says.

@@ -4,15 +4,18 @@
 //
 // One run on one bench, in order:
 //   1. RESET (the vehicle back to its start, faults cleared), CLEAR_FAULT all, SET_PARAMETER
-//      with no name (the bench's startup configuration), SET_REFERENCE_PROGRAM level
+//      with no name (the bench's startup configuration), the flight controller restarted
+//      (INJECT_FAULT fc_restart: uavcan.protocol.RestartNode; fc_restart_s to come back),
+//      SET_REFERENCE_PROGRAM level
 //   2. SET_PARAMETER for every leaf of the campaign defaults, the run's set, the sweep's values
 //      and bench.seed (the run's seed), so the bench's model is the run's
 //   3. ARM, then wait for the flight controller to report itself armed and hold for settle_s
 //   4. each step: its disturbances (SET_DISTURBANCE) and perturbations (SET_PERTURBATION), then
 //      SET_REFERENCE_PROGRAM with the step's references; that command's ack stamp is the step's
 //      start in bench time. Faults are injected (INJECT_FAULT) at start + at_s and cleared
-//      (CLEAR_FAULT) after their duration, on the wall clock (a real-time bench keeps bench time
-//      within its jitter of it); each fault's effective time is its fault_injected event.
+//      (CLEAR_FAULT) after their duration: on the wall clock on a real-time bench (it keeps bench
+//      time within its jitter of it), by ADVANCE to the exact bench time on a lockstep bench;
+//      each fault's effective time is its fault_injected event.
 //   5. DISARM, CLEAR_FAULT all; the telemetry is judged step by step (checks.hpp), written to
 //      <out>/runs/<run_id>/telemetry.csv, and the run recorded in the results store.
 //
@@ -41,10 +44,14 @@ struct RunnerProgress {
 
 struct RunnerOptions {
   std::vector<std::string> bench_ids;  ///< empty: every bench heard within bench_wait_s
+  /// Lockstep benches (hilbench serve --lockstep): bench time moves only by ADVANCE, faults
+  /// and step ends fall on exact bench times, as fast as bench and flight controller allow.
+  bool lockstep = false;
   std::string out_dir;                 ///< results store, JUnit, report, runs/
   double bench_wait_s = 20.0;          ///< for the benches to be heard at the start
   double arm_timeout_s = 10.0;         ///< for the flight controller to report armed
   double settle_s = 2.0;               ///< flight before the first step
+  double fc_restart_s = 0.5;           ///< after restarting the flight controller
   double bench_lost_s = 3.0;           ///< no bench_status this long: the bench is gone
   double command_timeout_s = 5.0;
   std::function<void(const RunnerProgress&)> on_progress;
