@@ -7,6 +7,7 @@ can:
   data_bitrate_bps: 4000000    # CAN FD data phase (bit-rate switch when above bitrate_bps)
   load_stuffing: exact         # none | worst_case | exact: stuff bits in the bus load
   latency_tag: true            # hexa-fc: hilbench.debug.LatencyTag after each RawCommand (docs/timing.md)
+  attitude_estimate: true      # hexa-fc: hilbench.debug.AttitudeEstimate after each step (docs/can-interface.md)
   node_id:
     flight_controller: 10      # ArduPilot's default (CAN_D1_UC_NODE)
     esc_first: 21              # ESC k (k = 0..5) is node 21 + k

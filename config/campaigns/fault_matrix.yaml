@@ -3,7 +3,8 @@
 #   hilbench serve --bus mcast:0 & hexa-fc --bus mcast:0 & hilbench campaign run config/campaigns/fault_matrix.yaml
 # Expected outcomes (the limits come from the default configuration):
 # - an ESC that goes silent ignores its commands: its command timeout (can.esc.command_timeout_s,
-#   0.2 s) stops that motor;
+#   0.2 s) stops that motor; the check allows one ESC telemetry period (20 ms at 50 Hz) and
+#   rounding more (0.23 s);
 # - IMU silence latches the flight controller's IMU failsafe after failsafe.imu_timeout_s (50 ms);
 #   the check allows one IMU period and one telemetry sample more (60 ms in all);
 # - one lost rotor: a hexarotor may stay controlled or not; the outcome (its tilt) is recorded,
@@ -18,7 +19,7 @@ runs:
         duration_s: 1.5
         faults: [{fault: esc_silent, at_s: 0.2, motor: 3}]
         checks:
-          - {check: esc_timeout_within_s, motor: 3, limit: 0.25}
+          - {check: esc_timeout_within_s, motor: 3, limit: 0.23}
   - name: imu_silent
     steps:
       - {name: hover, duration_s: 3, reference: {pitch: 0, roll: 0, yaw: 0}}

@@ -28,8 +28,7 @@ int run_serve_command(const CommonOptions& common_options, const ServeOptions& o
   o.bench_id = options.bench_id;
   o.record = !options.no_record;
   o.dds = !options.no_dds;
-  o.command_line =
-      "hilbench serve --bus " + options.bus + (options.lockstep ? " --lockstep" : "");
+  o.command_line = "hilbench serve --bus " + options.bus + (options.lockstep ? " --lockstep" : "");
   BenchSession session(common, o);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

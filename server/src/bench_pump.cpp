@@ -167,7 +167,15 @@ void BenchPump::statistics(double wall_s) {
     folder_->timing_histograms(timing_.to_json(true));
   }
 
-  last_bus_ = bus_.take(statistics_period_s_);
+  // Rates per second of bench time: the wall clock's in real time; in lockstep the bench time
+  // the window covered (a held window keeps the last figures).
+  double window_s = statistics_period_s_;
+  if (bench_.lockstep()) {
+    const double sim_s = bench_.time_s();
+    window_s = sim_s - last_statistics_sim_s_;
+    last_statistics_sim_s_ = sim_s;
+  }
+  if (window_s > 0.0) last_bus_ = bus_.take(window_s);
   peak_bus_load_ = std::max(peak_bus_load_, last_bus_.load_percent);
   if (last_bus_.load_percent > 100.0 && !overload_warned_) {
     // The frames timed as on a bus of can.bitrate_bps (can.load_stuffing's stuff bits): above

@@ -342,8 +342,8 @@ CommandReply CommandHandler::handle(const CommandRequest& r) {
     case CommandKindCode::kAdvance: {
       const double seconds = r.values[0];
       if (!std::isfinite(seconds) || seconds <= 0.0 || seconds > 3600.0) {
-        return answer(CommandResultCode::kInvalid, "ADVANCE: values[0] = " + number_text(seconds) +
-                                                       " s is outside (0, 3600] s");
+        return answer(CommandResultCode::kInvalid,
+                      "ADVANCE: values[0] = " + number_text(seconds) + " s is outside (0, 3600] s");
       }
       if (!config_.realtime.lockstep) {
         return answer(CommandResultCode::kRefused,

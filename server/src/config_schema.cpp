@@ -442,6 +442,10 @@ std::vector<Field> make_fields() {
                       "hexa-fc sends hilbench.debug.LatencyTag after each RawCommand (the "
                       "bench's closed-loop latency measurement)",
                       [](BenchConfig& c) -> bool& { return c.can.latency_tag; }));
+  f.push_back(boolean("can.attitude_estimate",
+                      "hexa-fc sends hilbench.debug.AttitudeEstimate after each step (its "
+                      "attitude estimate: the tracking error as the controller sees it)",
+                      [](BenchConfig& c) -> bool& { return c.can.attitude_estimate; }));
   f.push_back(number("can.bitrate_bps", closed(10e3, 1e6),
                      "nominal bit rate of the bus the load is measured against (10 k .. 1 M)",
                      [](BenchConfig& c) -> double& { return c.can.bitrate_bps; }));

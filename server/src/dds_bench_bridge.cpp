@@ -205,8 +205,10 @@ void DdsBenchBridge::on_telemetry(const TelemetrySample& s) {
     v.on_ground(s.on_ground);
     d.vehicle.write(v);
     // The flight controller as the bench sees it on the bus: arming (ArmingStatus), failsafe
-    // (hexa-fc's NodeStatus code), the tracking error of the truth. A flight controller that
-    // publishes its internals itself uses the same topic with its own values.
+    // (hexa-fc's NodeStatus code), the tracking error against the controller's own estimate
+    // (hilbench.debug.AttitudeEstimate) while a fresh one exists, else against the truth. A
+    // flight controller that publishes its internals itself uses the same topic with its own
+    // values.
     hilbench::ControllerState c;
     c.bench_id(d.bench_id);
     c.stamp_ns(stamp);
@@ -214,8 +216,11 @@ void DdsBenchBridge::on_telemetry(const TelemetrySample& s) {
     c.armed(s.fc_armed);
     c.failsafe(s.fc_vendor_status <= 3 ? static_cast<hilbench::Failsafe>(s.fc_vendor_status)
                                        : hilbench::FAILSAFE_NONE);
+    c.error_from_controller(s.have_fc_estimate);
+    const std::array<double, 3>& attitude_deg =
+        s.have_fc_estimate ? s.fc_estimate_deg : s.euler_deg;
     for (std::size_t i = 0; i < 3; ++i) {
-      double e = s.reference_deg[i] - s.euler_deg[i];
+      double e = s.reference_deg[i] - attitude_deg[i];
       if (i == 2) e = std::remainder(e, 360.0);
       c.error_deg()[i] = e;
     }

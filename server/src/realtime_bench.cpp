@@ -9,12 +9,14 @@
 
 #include "fault_transport.hpp"
 #include "frame_tap.hpp"
+#include "hilbench/can/nodes/attitude_estimate.hpp"
 #include "hilbench/can/nodes/filler_traffic.hpp"
 #include "hilbench/can/nodes/maintenance_client.hpp"
 #include "hilbench/can/transfer/can_id.hpp"
 #include "hilbench/can/transport/clock.hpp"
 #include "hilbench/controller/axes.hpp"
 #include "hilbench/controller/euler.hpp"
+#include "hilbench/dsdl/hilbench/debug/AttitudeEstimate.hpp"
 #include "hilbench/dsdl/hilbench/debug/LatencyTag.hpp"
 #include "hilbench/server/fault_state.hpp"
 #include "hilbench/server/vehicle_bus_side.hpp"
@@ -160,6 +162,8 @@ void RealtimeBench::start() {
                     restart.from_node_id, restart.ok ? "true" : "false");
       emit_event(restart.ok ? EventSeverity::kInfo : EventSeverity::kWarning, "fc_restart_response",
                  text);
+      // Its estimator starts afresh: the last estimate is of the controller before the restart.
+      if (restart.ok && restart.from_node_id == config_.can.fc_node_id) fc_estimate_heard_ = false;
     }
     side_->accept(frame, now_ns());
     if (dronecan && can::is_wall_clock_stamp(frame.timestamp_ns)) {
@@ -182,6 +186,10 @@ void RealtimeBench::start() {
     filters.push_back({id, 0x00FFFFFFu, true});  // type ID, message, source; any priority
   }
   status.data_type_id = kLatencyTagId;  // its tags, for the closed-loop latency
+  if (can::encode_can_id(status, probe, id) == can::TransferError::kOk) {
+    filters.push_back({id, 0x00FFFFFFu, true});
+  }
+  status.data_type_id = can::attitude_estimate::kDataTypeId;  // its estimate, for the telemetry
   if (can::encode_can_id(status, probe, id) == can::TransferError::kOk) {
     filters.push_back({id, 0x00FFFFFFu, true});
   }
@@ -246,6 +254,7 @@ void RealtimeBench::apply(const BenchCommand& c) {
       on_stand_ = true;
       paused_ = false;
       metrics_ = {};
+      fc_estimate_heard_ = false;  // nothing the controller said before counts after a RESET
       if (faults_->clear_all()) {
         sync_esc_faults();
         emit_event(EventSeverity::kInfo, "fault_cleared", "all faults cleared by RESET");
@@ -442,6 +451,23 @@ void RealtimeBench::watch_flight_controller(const can::CanFrame& frame,
     }
     return;
   }
+  if (h.data_type_id == can::attitude_estimate::kDataTypeId && start_of_transfer &&
+      end_of_transfer && frame.length >= 7) {
+    dsdl::hilbench::debug::AttitudeEstimate estimate;
+    const std::span<const std::uint8_t> payload(frame.data.data(), frame.length - 1u);
+    const can::codec::DecodeStatus status =
+        dsdl::hilbench::debug::decode(payload, estimate, !frame.fd);
+    if (status != can::codec::DecodeStatus::kOk &&
+        status != can::codec::DecodeStatus::kTrailingBytes) {
+      return;
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      fc_estimate_rad_[i] = can::attitude_estimate::to_rad(estimate.euler_100urad[i]);
+    }
+    fc_estimate_ns_ = now_ns();
+    fc_estimate_heard_ = true;
+    return;
+  }
   if ((tail & 0xC0) != 0xC0 || frame.length < 2) return;  // single-frame transfers only
   if (h.data_type_id == kNodeStatusId && frame.length >= 8) {
     // uavcan.protocol.NodeStatus: uint32 uptime_sec, uint2 health, uint3 mode, uint3 sub_mode,
@@ -533,6 +559,12 @@ void RealtimeBench::record_telemetry() {
   s.fc_vendor_status = fc_vendor_status_;
   s.fc_arming_heard = fc_arming_heard_;
   s.fc_armed = fc_armed_;
+  // Fresh only: arrived within kFcEstimateMaxAge_ns of bench time (a controller that stopped
+  // or left the bus has none), and since the last RESET and controller restart.
+  s.have_fc_estimate = fc_estimate_heard_ && s.sim_ns - fc_estimate_ns_ <= kFcEstimateMaxAge_ns;
+  if (s.have_fc_estimate) {
+    for (std::size_t i = 0; i < 3; ++i) s.fc_estimate_deg[i] = fc_estimate_rad_[i] * kDegPerRad;
+  }
   s.flight_controller_seen = metrics_.flight_controller_seen_at_s >= 0.0;
   s.paused = paused_;
   s.on_test_stand = on_stand_;
@@ -671,6 +703,7 @@ void RealtimeBench::on_imu_lockstep(std::int64_t sample_ns) {
     fc_wait_ = true;
     fc_wait_usec_ = usec;
     fc_wait_index_ = imu_emitted_;
+    ++fc_waits_;
   }
 }
 
@@ -684,22 +717,22 @@ void RealtimeBench::on_fc_tag(std::uint64_t imu_usec) {
       break;
     }
   }
-  if (fc_wait_ && (imu_usec >= fc_wait_usec_ || fc_wait_index_ % fc_divider_ != fc_phase_)) {
-    fc_wait_ = false;  // answered, or a sample it does not step on
+  if (!fc_wait_) return;
+  if (imu_usec >= fc_wait_usec_) {
+    fc_wait_ = false;
+    fc_timeout_reported_ = false;  // answered: a burst of timeouts ends
+  } else if (fc_wait_index_ % fc_divider_ != fc_phase_) {
+    fc_wait_ = false;  // not a sample it steps on
   }
 }
 
 void RealtimeBench::wait_for_flight_controller() {
   if (!fc_wait_) return;
-  ++fc_waits_;
   const std::int64_t deadline_ns =
       can::monotonic_ns() + static_cast<std::int64_t>(config_.realtime.lockstep_fc_wait_s * 1e9);
   for (;;) {
     io_.poll();
-    if (!fc_wait_) {
-      fc_timeout_reported_ = false;  // a burst of timeouts ends with an answer
-      return;
-    }
+    if (!fc_wait_) return;
     if (can::monotonic_ns() >= deadline_ns) break;
     const timespec pause{0, 20'000};  // the flight controller may need this CPU
     ::nanosleep(&pause, nullptr);

@@ -63,6 +63,7 @@ fc_node::FlightControllerNodeConfig flight_controller_node_config(const BenchCon
   f.rc_max_rate_deg_s = config.can.rc_max_rate_deg_s;
   f.use_ahrs_solution = config.feedback == FeedbackMode::kTrueState;
   f.send_latency_tag = config.can.latency_tag;
+  f.send_attitude_estimate = config.can.attitude_estimate;
   f.nominal_imu_period_s = 1.0 / config.imu.rate_hz;
   f.failsafe = config.failsafe;
   return f;

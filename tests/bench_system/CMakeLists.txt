@@ -15,9 +15,12 @@
 #                                    each) in network namespaces on a private bridge, DDS over
 #                                    the veths: runs spread, a kill -9'd bench's run re-queued
 #                                    (campaign_benches_netns.sh)
+#   bench.system.lockstep_serve_mcast  serve --lockstep + hexa-fc + bench_probe (lockstep):
+#                                    ADVANCE 10 s answered at start + 10 s, hover, no FC
+#                                    timeout, the speed-up printed (lockstep_serve_mcast.sh)
 #   bench.system.serve_socketcan_uml serve_mcast's checks on SocketCAN vcan0 in the UML guest
 add_executable(bench_probe bench_probe.cpp probe_link.cpp telemetry_checks.cpp command_checks.cpp
-                           fc_kill_checks.cpp ${PROJECT_SOURCE_DIR}/tests/dds/asan_default_options.cpp)
+                           fc_kill_checks.cpp lockstep_checks.cpp ${PROJECT_SOURCE_DIR}/tests/dds/asan_default_options.cpp)
 target_link_libraries(bench_probe PRIVATE hilbench_dds CLI11::CLI11)
 
 set(BENCH_SYSTEM_DIR ${CMAKE_CURRENT_SOURCE_DIR})
@@ -35,6 +38,8 @@ bench_system_test(serve_mcast 110 serve_mcast.sh mcast:0 --overlay ${BENCH_SYSTE
 bench_system_test(fc_kill_mcast 111 fc_kill_mcast.sh mcast:0 --overlay ${BENCH_SYSTEM_HOVER})
 bench_system_test(serve_kill9_mcast 112 serve_kill9_mcast.sh mcast:0 --overlay ${BENCH_SYSTEM_HOVER})
 bench_system_test(run_mcast 113 run_mcast.sh mcast:0)
+bench_system_test(lockstep_serve_mcast 122 lockstep_serve_mcast.sh mcast:0
+                  --overlay ${BENCH_SYSTEM_HOVER})
 bench_system_test(campaign_mcast 116 campaign_mcast.sh mcast:0 --overlay ${BENCH_SYSTEM_HOVER})
 bench_system_test(campaign_benches_netns 121 campaign_benches_netns.sh mcast:0
                   --overlay ${BENCH_SYSTEM_HOVER})

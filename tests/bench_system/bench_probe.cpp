@@ -3,7 +3,8 @@
 // failed, 2 on a usage error. The scenarios are in probe_scenarios.hpp; the system tests in this
 // folder drive it (see CMakeLists.txt).
 //
-//   bench_probe --bench ID --profiles FILE [--domain N] [--scenario serve|flying|fc_kill|fc_rearm]
+//   bench_probe --bench ID --profiles FILE [--domain N]
+//               [--scenario serve|flying|fc_kill|fc_rearm|lockstep]
 //               [rates, hover and fault options: --help]
 #include <unistd.h>
 
@@ -53,7 +54,7 @@ int main(int argc, char** argv) {
   app.add_option("--participant-profile", link_options.participant_profile)->capture_default_str();
   app.add_option("--domain", link_options.domain_id, "DDS domain")->capture_default_str();
   app.add_option("--scenario", o.scenario)
-      ->check(CLI::IsMember({"serve", "flying", "fc_kill", "fc_rearm"}))
+      ->check(CLI::IsMember({"serve", "flying", "fc_kill", "fc_rearm", "lockstep"}))
       ->capture_default_str();
   app.add_option("--bus", o.bus, "the transport bus_statistics must name");
   app.add_option("--wait-flying", o.wait_flying_s)->capture_default_str();
@@ -95,6 +96,8 @@ int main(int argc, char** argv) {
                 std::to_string(link_options.domain_id) + ", sender " + link_options.sender);
     if (o.scenario == "fc_rearm") {
       check_fc_rearm(link, o, report);
+    } else if (o.scenario == "lockstep") {
+      check_lockstep(link, o, report);
     } else if (wait_flying(link, o, report)) {
       if (o.scenario == "serve") {
         check_telemetry(link, o, report);

@@ -18,7 +18,7 @@
 #   A. the campaign campaigns/pitch_delta_grid.yaml (6 runs) on b1, b2 and b3: every run passes,
 #      every bench takes a run;
 #   B. the same on b1 alone (the throughput baseline);
-#   C. the same on the three, and 1 s after b3 reports a run's first step, kill -9 b3's hilbench
+#   C. the same on the three, and 1 s after b3 reports a run started, kill -9 b3's hilbench
 #      serve: every run passes on b1 and b2, the store notes "re-queued: bench b3 lost ..." for
 #      the run b3 lost, b3 takes no later run, the runner's output says "re-queued (...)";
 #   then the throughput (runs per minute of wall time) of A, B and C, from the stores.
@@ -213,7 +213,7 @@ run_campaign lost b1 b2 b3
 killed_at=
 deadline=$(($(now_us) + 60000000))
 while alive "$camp_pid" && (($(now_us) < deadline)); do
-  if tr '\r' '\n' <"$out/lost.log" | grep -q " on b3: step "; then
+  if tr '\r' '\n' <"$out/lost.log" | grep -q " on b3: started"; then
     sleep 1
     killed_at=$(date +%s.%N)
     kill -KILL "${serve_pids[b3]}"

@@ -32,6 +32,9 @@ def check(ok, what):
 
 
 def open_store(out):
+    if not os.path.exists(os.path.join(out, "campaign.sqlite")):
+        print("FAIL no results store %s/campaign.sqlite" % out)
+        sys.exit(1)
     return sqlite3.connect("file:" + os.path.join(out, "campaign.sqlite") + "?mode=ro", uri=True)
 
 

@@ -71,7 +71,9 @@ def main():
     for name in ("report.md", "report.html"):
         path = os.path.join(a.out, name)
         text = open(path).read() if os.path.exists(path) else ""
-        check(all(r[0] in text for r in runs), "%s names every run" % name)
+        # Markdown escapes _ as \_ (and HTML may not): either spelling names the run.
+        check(all(r[0] in text or r[0].replace("_", "\\_") in text for r in runs),
+              "%s names every run" % name)
     md = open(os.path.join(a.out, "report.md")).read()
     for line in md.splitlines():
         if ".png)" in line:

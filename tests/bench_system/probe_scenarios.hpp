@@ -56,6 +56,8 @@ void check_telemetry(const BenchLink& link, const ProbeOptions& o, Report& repor
 void check_commands(BenchLink& link, const ProbeOptions& o, Report& report);
 void check_fc_kill(BenchLink& link, const ProbeOptions& o, Report& report);
 void check_fc_rearm(BenchLink& link, const ProbeOptions& o, Report& report);
+/// A lockstep bench (serve --lockstep): RESET, ARM, ADVANCE 10 s, SHUTDOWN (lockstep_checks.cpp).
+void check_lockstep(BenchLink& link, const ProbeOptions& o, Report& report);
 
 /// Sends a command and checks its acknowledgement: it arrives within o.ack_timeout_s, echoes
 /// sender and command_id, names this bench, and has the expected result; when must_contain is

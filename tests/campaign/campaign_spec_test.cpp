@@ -27,7 +27,7 @@ runs:
         duration_s: 3
         reference: {pitch: 0, roll: {hold: {offset_deg: 1}}, altitude_m: 2}
         checks:
-          - {check: max_abs_error_deg, axis: pitch, limit: 0.5, window_s: [1, 3]}
+          - {check: max_abs_error_deg, axis: pitch, limit: 0.5, window_s: [1, 3], source: controller}
           - {check: no_failsafe}
       - name: pitch_step
         duration_s: 4
@@ -107,6 +107,8 @@ TEST_F(CampaignSpecTest, LoadsEveryFeatureAsWritten) {
   ASSERT_EQ(hover.checks.size(), 2u);
   EXPECT_EQ(hover.checks[0].name, "max_abs_error_deg.pitch");
   EXPECT_DOUBLE_EQ(hover.checks[0].window_from_s, 1.0);
+  EXPECT_EQ(hover.checks[0].source, CheckSpec::Source::kController);
+  EXPECT_EQ(hover.checks[1].source, CheckSpec::Source::kTruth);
   EXPECT_EQ(hover.checks[1].kind, CheckKind::kNoFailsafe);
   EXPECT_DOUBLE_EQ(hover.checks[1].window_to_s, 3.0);  // the whole step by default
   const StepSpec& step = r.steps[1];
@@ -233,6 +235,13 @@ TEST_F(CampaignSpecTest, RefusesDuplicateStepNamesAndBadNames) {
                "appears twice");
   expect_error(good_with("name: pitch_step", "name: Pitch Step"), 16, "runs[0].steps[1].name",
                "a-z 0-9");
+}
+
+TEST_F(CampaignSpecTest, RefusesAnUnknownSourceAndASourceOnANonAngleCheck) {
+  expect_error(good_with("source: controller}", "source: estimator}"), 14,
+               "runs[0].steps[0].checks[0].source", "not truth or controller");
+  expect_error(good_with("{check: no_failsafe}", "{check: no_failsafe, source: truth}"), 15,
+               "runs[0].steps[0].checks[1].source", "not a field of check no_failsafe");
 }
 
 TEST_F(CampaignSpecTest, RefusesAnUnknownReferenceShape) {

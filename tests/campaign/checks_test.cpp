@@ -198,6 +198,29 @@ TEST(Checks, RecordOnlyKeepsTheOutcomeButCannotFail) {
   EXPECT_NE(v[0].message.find("beyond the limit"), std::string::npos) << v[0].message;
 }
 
+TEST(Checks, ControllerSourceJudgesTheControllersOwnError) {
+  // The truth is 0.3 deg off; the controller believes itself 0.05 deg off.
+  RunTelemetry t = series([](double) { return -0.3; });
+  CheckSpec c = check(CheckKind::kMaxAbsErrorDeg, 0.1);
+  EXPECT_FALSE(judge(step_with({c}), t)[0].passed);
+  c.source = CheckSpec::Source::kController;
+  auto v = judge(step_with({c}), t);
+  EXPECT_FALSE(v[0].passed);  // no estimate reported: no data, no pass
+  EXPECT_NE(v[0].message.find("no attitude estimate"), std::string::npos) << v[0].message;
+  for (AttitudeSample& s : t.attitude) {
+    s.has_controller_error = true;
+    s.controller_error_deg = {0.05, 0.0, 0.0};
+  }
+  v = judge(step_with({c}), t);
+  EXPECT_TRUE(v[0].passed) << v[0].message;
+  EXPECT_NEAR(v[0].value, 0.05, 1e-12);
+  EXPECT_NE(v[0].metric.find("controller's"), std::string::npos);
+  std::vector<CheckVerdict> verdicts;
+  const StepResult r = evaluate_step(step_with({}), {}, t, verdicts);
+  EXPECT_NEAR(r.metrics.at("max_abs_error_deg.pitch"), 0.3, 1e-12);
+  EXPECT_NEAR(r.metrics.at("max_abs_error_deg.pitch.controller"), 0.05, 1e-12);
+}
+
 TEST(Checks, YawErrorWrapsAround) {
   AttitudeSample s;
   s.reference_deg[2] = 179.0;

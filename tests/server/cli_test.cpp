@@ -422,3 +422,72 @@ TEST_F(CliTest, OverlayFilesMergeOverTheConfigDirectoryBeforeSet) {
 
 }  // namespace
 }  // namespace hilbench::server
+
+// --- hilbench campaign validate | list | show | run (bad input) --------------------------------
+
+namespace {
+
+TEST_F(CliTest, CampaignValidateAcceptsTheShippedCampaigns) {
+  for (const char* name : {"hover", "fault_matrix", "monte_carlo"}) {
+    const CliResult r = run("campaign validate '" + kConfigDir + "/campaigns/" + name + ".yaml'");
+    EXPECT_EQ(r.status, 0) << name << ": " << r.err;
+    EXPECT_TRUE(contains(r.out, "is valid")) << r.out;
+    EXPECT_FALSE(contains(r.out, "not runnable")) << r.out;
+  }
+}
+
+TEST_F(CliTest, CampaignValidateNamesFileLineAndKeyAndExits2) {
+  const std::string file = write("bad.yaml",
+                                 "campaign: bad\n"
+                                 "runs:\n"
+                                 "  - name: r\n"
+                                 "    steps:\n"
+                                 "      - name: s\n"
+                                 "        duration_s: 1\n"
+                                 "        faults: [{fault: motor_loss, motor: 9}]\n");
+  const CliResult r = run("campaign validate '" + file + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, file + ":7: runs[0].steps[0].faults[0].motor: 9 is outside [1, 6]"))
+      << r.err;
+  EXPECT_EQ(line_count(r.err), 1u) << r.err;
+}
+
+TEST_F(CliTest, CampaignFilesCannotRunCommands) {
+  // Nothing in a campaign names a program or a file: a field for one is an unknown field.
+  const std::string file = write("shell.yaml",
+                                 "campaign: sneaky\n"
+                                 "runs:\n"
+                                 "  - name: r\n"
+                                 "    exec: rm -rf /\n"
+                                 "    steps: [{name: s, duration_s: 1}]\n");
+  const CliResult r = run("campaign validate '" + file + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, file + ":4: runs[0].exec: unknown field")) << r.err;
+}
+
+TEST_F(CliTest, CampaignListShowsEveryShippedCampaign) {
+  const CliResult r = run("campaign list");
+  EXPECT_EQ(r.status, 0) << r.err;
+  for (const char* name : {"hover", "fault_matrix", "monte_carlo", "paper"}) {
+    EXPECT_TRUE(contains(r.out, name)) << name << " in " << r.out;
+  }
+  EXPECT_TRUE(contains(r.out, "8 runs")) << r.out;  // monte_carlo's 8 samples
+}
+
+TEST_F(CliTest, CampaignShowListsStepsFaultsAndChecks) {
+  const CliResult r = run("campaign show '" + kConfigDir + "/campaigns/fault_matrix.yaml'");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "fault imu_silent at 0.2 s")) << r.out;
+  EXPECT_TRUE(contains(r.out, "check failsafe_within_s")) << r.out;
+  EXPECT_TRUE(contains(r.out, "(recorded only)")) << r.out;
+}
+
+TEST_F(CliTest, CampaignRunRefusesARunTheBenchCannotConfigure) {
+  const CliResult r =
+      run("campaign run '" + kConfigDir + "/campaigns/paper.yaml' --bench-wait 0.1 --out x");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "controller.mode")) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x")) << "nothing may be written before the campaign is valid";
+}
+
+}  // namespace

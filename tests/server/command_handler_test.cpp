@@ -164,7 +164,8 @@ TEST_F(CommandHandlerTest, CommandKindNamesFollowCommandIdl) {
                "SET_REFERENCE_PROGRAM");
   EXPECT_STREQ(command_kind_name(static_cast<int>(hilbench::COMMAND_SET_REFERENCE_PROGRAM) + 1),
                "ADVANCE");
-  EXPECT_EQ(static_cast<int>(CommandKindCode::kAdvance), static_cast<int>(hilbench::COMMAND_ADVANCE));
+  EXPECT_EQ(static_cast<int>(CommandKindCode::kAdvance),
+            static_cast<int>(hilbench::COMMAND_ADVANCE));
   EXPECT_STREQ(command_kind_name(static_cast<int>(hilbench::COMMAND_ADVANCE)), "ADVANCE");
   EXPECT_STREQ(command_kind_name(static_cast<int>(hilbench::COMMAND_ADVANCE) + 1), "UNKNOWN");
   EXPECT_STREQ(command_kind_name(-1), "UNKNOWN");
@@ -735,7 +736,7 @@ TEST_F(LockstepCommandTest, CommandsWhileHeldAreAppliedAtOnceAtTheHeldTime) {
   ASSERT_TRUE(o.has_value());
   EXPECT_TRUE(o->done);
   EXPECT_EQ(o->sim_ns, 500'000'000);
-  EXPECT_TRUE(contains(text_of(o->message), "t = 0.500000 s")) << text_of(o->message);
+  EXPECT_TRUE(contains(std::string(text_of(o->message)), "t = 0.500000 s")) << text_of(o->message);
   EXPECT_EQ(bench().ticks(), ticks_of(0.5));
 }
 

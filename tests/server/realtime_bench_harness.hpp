@@ -48,6 +48,9 @@ class InprocBench {
 
   RealtimeBench& bench() { return *bench_; }
   const fc_node::FlightControllerNode* fc() const { return fc_.get(); }
+  /// false: the flight controller neither polls nor steps (it hangs: sends nothing, its
+  /// received frames wait in its node); true again: it goes on.
+  void set_fc_running(bool running) { fc_running_ = running; }
   can::InProcessBus& bus() { return bus_; }
   /// The harness's own clock (never reset, as a flight controller's wall clock).
   std::int64_t now_ns() const { return static_cast<std::int64_t>(n_) * period_ns_; }
@@ -70,7 +73,7 @@ class InprocBench {
     ++n_;
     bus_.set_time_ns(now_ns());
     bus_.deliver_pending();
-    if (fc_) {
+    if (fc_ && fc_running_) {
       fc_->poll(now_ns());
       if (n_ % controller_divider_ == 0) fc_->step(now_ns());
       bus_.deliver_pending();
@@ -149,6 +152,7 @@ class InprocBench {
   std::int64_t period_ns_;
   std::uint64_t controller_divider_;
   std::uint64_t n_ = 0;
+  bool fc_running_ = true;
   TelemetrySample telemetry_{};
   std::uint64_t telemetry_count_ = 0;
   std::uint64_t events_ = 0, frames_ = 0, timings_ = 0;

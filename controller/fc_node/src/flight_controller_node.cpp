@@ -5,12 +5,14 @@
 #include <cmath>
 
 #include "hilbench/can/nodes/acceptance_filters.hpp"
+#include "hilbench/can/nodes/attitude_estimate.hpp"
 #include "hilbench/can/nodes/periodic.hpp"
 #include "hilbench/can/nodes/rc_sticks.hpp"
 #include "hilbench/controller/axes.hpp"
 #include "hilbench/controller/euler.hpp"
 #include "hilbench/dsdl/ardupilot/indication/SafetyState.hpp"
 #include "hilbench/dsdl/dronecan/sensors/rc/RCInput.hpp"
+#include "hilbench/dsdl/hilbench/debug/AttitudeEstimate.hpp"
 #include "hilbench/dsdl/hilbench/debug/InjectOverrun.hpp"
 #include "hilbench/dsdl/hilbench/debug/LatencyTag.hpp"
 #include "hilbench/dsdl/uavcan/equipment/ahrs/MagneticFieldStrength2.hpp"
@@ -357,6 +359,18 @@ const controller::FlightControlOutput& FlightControllerNode::step(std::int64_t n
     }
   } else {
     ++counters_.commands_rejected;
+  }
+  if (config_.send_attitude_estimate) {
+    // Behind the command and its tag (one more priority level down): what this step's
+    // controller saw, for the bench's tracking error as the controller sees it.
+    dsdl::hilbench::debug::AttitudeEstimate estimate;
+    for (std::size_t i = 0; i < 3; ++i) {
+      estimate.euler_100urad[i] = can::attitude_estimate::to_units(
+          output_.measurement.angle_rad[static_cast<Eigen::Index>(i)]);
+    }
+    if (core_.publish(estimate, can::priority::kAttitudeEstimate, now_ns)) {
+      ++counters_.attitude_estimates_sent;
+    }
   }
   announce_status(now_ns);
   counters_.max_step_ns = std::max<std::int64_t>(

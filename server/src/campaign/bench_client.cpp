@@ -33,6 +33,8 @@ struct ControllerPoint {
   double t_s;
   int failsafe;
   bool armed;
+  bool error_from_controller;
+  std::array<double, 3> error_deg;
 };
 struct VehiclePoint {
   double t_s;
@@ -99,6 +101,7 @@ BenchClient::BenchClient(const BenchClientOptions& options)
         b.bus = s.bus().to_string();
         b.armed = s.armed();
         b.flight_controller_seen = s.flight_controller_seen();
+        b.lockstep = s.lockstep();
         b.sim_time_s = s.sim_time_s();
         b.heartbeat_seq = s.heartbeat_seq();
         std::lock_guard lock(d.mutex);
@@ -123,8 +126,8 @@ BenchClient::BenchClient(const BenchClientOptions& options)
         std::lock_guard lock(d.mutex);
         Impl::Capture* c = d.capture_of(s.bench_id().to_string());
         if (c != nullptr) {
-          c->controller.push_back(
-              {seconds(s.stamp_ns()), static_cast<int>(s.failsafe()), s.armed()});
+          c->controller.push_back({seconds(s.stamp_ns()), static_cast<int>(s.failsafe()), s.armed(),
+                                   s.error_from_controller(), s.error_deg()});
         }
       }));
   keep(d.participant.make_reader<hilbench::EscStatusPubSubType>(
@@ -294,8 +297,14 @@ RunTelemetry BenchClient::capture(const std::string& bench_id) const {
       s.altitude_reference_m = v.altitude_m;
     }
     if (c > 0) {
-      s.failsafe = controller[c - 1].failsafe;
-      s.fc_armed = controller[c - 1].armed;
+      const ControllerPoint& k = controller[c - 1];
+      s.failsafe = k.failsafe;
+      s.fc_armed = k.armed;
+      // The controller's own error only from the sample of this very tick (same stamp).
+      if (k.error_from_controller && k.t_s == v.t_s) {
+        s.controller_error_deg = k.error_deg;
+        s.has_controller_error = true;
+      }
     }
     t.attitude.push_back(s);
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <deque>
 #include <filesystem>
 #include <mutex>
@@ -24,8 +25,7 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-/// hilbench::COMMAND_ADVANCE (Command.idl): the kind after SET_REFERENCE_PROGRAM.
-constexpr int kCommandAdvance = static_cast<int>(hilbench::COMMAND_SET_REFERENCE_PROGRAM) + 1;
+constexpr int kCommandAdvance = hilbench::COMMAND_ADVANCE;
 
 Clock::duration wall(double seconds) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
@@ -113,8 +113,8 @@ void RunExecution::sleep_until(Clock::time_point t) const {
 
 void RunExecution::advance(double seconds) {
   if (seconds < 1e-4) return;
-  const CommandAnswer a = must(kCommandAdvance, "ADVANCE " + std::to_string(seconds) + " s", {},
-                               {seconds});
+  const CommandAnswer a =
+      must(kCommandAdvance, "ADVANCE " + std::to_string(seconds) + " s", {}, {seconds});
   if (const std::size_t at = a.message.find("to t = "); at != std::string::npos) {
     bench_now_s_ = std::strtod(a.message.c_str() + at + 7, nullptr);
   }
@@ -167,6 +167,10 @@ RunResult RunExecution::execute(RunResult r) {
     // As written, in text: a number through a double would lose digits (seeds are integers).
     must(hilbench::COMMAND_SET_PARAMETER, "SET_PARAMETER " + key + "=" + value, key, {}, value);
   }
+  // The switch low for a few RC frames, then high: the rising edge a flight controller
+  // restarted (RestartNode) since its last arming needs (vehicle_bus_side.cpp).
+  must(hilbench::COMMAND_DISARM, "DISARM (before ARM)");
+  wait_until(bench_now_s_, Clock::now(), 0.1);
   const CommandAnswer armed = must(hilbench::COMMAND_ARM, "ARM");
   // The flight controller takes over once it sees the arm switch: wait for its armed report
   // (a lockstep bench runs meanwhile in 0.1 s advances, arm_timeout_s of bench time at most).
@@ -245,11 +249,13 @@ RunResult RunExecution::execute(RunResult r) {
   }
   // The last samples are on their way (best effort, a few ms): wait a little before judging.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // Leave the bench disarmed and clean. A bench that does not answer now may have gone during
+  // the last seconds of the run, before bench_lost_s showed it: its telemetry may be cut short,
+  // so the run is not judged on it but goes back to the queue.
+  must(hilbench::COMMAND_CLEAR_FAULT, "CLEAR_FAULT all (after the run)", "all");
+  must(hilbench::COMMAND_DISARM, "DISARM (after the run)");
   const RunTelemetry telemetry = client_.capture(bench_);
   client_.stop_capture(bench_);
-  // Leave the bench disarmed and clean; failures here do not change the verdict.
-  (void)client_.command(bench_, hilbench::COMMAND_CLEAR_FAULT, "all");
-  (void)client_.command(bench_, hilbench::COMMAND_DISARM);
 
   bool all = true;
   for (std::size_t i = 0; i < run.steps.size(); ++i) {
@@ -337,12 +343,31 @@ CampaignResult CampaignRunner::run() {
                                " s (is hilbench serve running?)");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the others' next heartbeat
-    for (const BenchAnnouncement& b : client_.benches()) benches.push_back(b.bench_id);
+    std::string other;
+    for (const BenchAnnouncement& b : client_.benches()) {
+      if (b.lockstep == options_.lockstep) {
+        benches.push_back(b.bench_id);
+      } else {
+        other += (other.empty() ? "" : ", ") + b.bench_id;
+      }
+    }
+    if (benches.empty()) {
+      throw std::runtime_error(
+          std::string("no ") + (options_.lockstep ? "lockstep" : "real-time") + " bench heard (" +
+          other + (options_.lockstep ? " run in real time" : " run in lockstep") + "; " +
+          (options_.lockstep ? "drop --lockstep" : "add --lockstep") + ")");
+    }
   } else {
     for (const std::string& id : benches) {
-      if (!client_.wait_for_bench(id, options_.bench_wait_s)) {
+      const std::optional<BenchAnnouncement> b = client_.wait_for_bench(id, options_.bench_wait_s);
+      if (!b) {
         throw std::runtime_error("bench '" + id + "' not heard on the DDS domain within " +
                                  std::to_string(options_.bench_wait_s) + " s");
+      }
+      if (b->lockstep != options_.lockstep) {
+        throw std::invalid_argument(
+            "bench '" + id + "' runs " +
+            (b->lockstep ? "in lockstep: add --lockstep" : "in real time: drop --lockstep"));
       }
     }
   }
@@ -355,7 +380,9 @@ CampaignResult CampaignRunner::run() {
   const std::string store_path = (fs::path(options_.out_dir) / "campaign.sqlite").string();
   ResultsStore store = ResultsStore::create(store_path, header);
 
-  std::mutex mutex;  // guards queue, results, store, done
+  std::mutex mutex;  // guards queue, results, store, done, in_flight
+  std::condition_variable queue_changed;
+  std::size_t in_flight = 0;  // runs a bench is carrying out (one may come back to the queue)
   std::deque<std::size_t> queue;
   for (std::size_t i = 0; i < plans.size(); ++i) queue.push_back(i);
   std::vector<RunResult> results(plans.size());
@@ -378,8 +405,11 @@ CampaignResult CampaignRunner::run() {
       std::size_t index = 0;
       RunResult r;
       {
-        std::lock_guard lock(mutex);
+        std::unique_lock lock(mutex);
+        // An empty queue is not the end while another bench runs a run it may lose.
+        queue_changed.wait(lock, [&] { return !queue.empty() || in_flight == 0; });
         if (queue.empty()) break;
+        ++in_flight;
         index = queue.front();
         queue.pop_front();
         const RunPlan& plan = plans[index];
@@ -421,6 +451,8 @@ CampaignResult CampaignRunner::run() {
       }
       r.duration_wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
       std::lock_guard lock(mutex);
+      --in_flight;
+      queue_changed.notify_all();
       if (lost) {
         results[index] = r;
         store.add_note(r.run_id, r.notes.back());

@@ -429,6 +429,8 @@ CheckSpec SpecReader::check(const YAML::Node& node, const std::string& path, con
   if (c.kind == CheckKind::kSettlingTimeS) allowed.push_back("band_deg");
   if (c.kind == CheckKind::kSteadyStateErrorDeg) allowed.push_back("last_s");
   if (c.kind == CheckKind::kEscTimeoutWithinS) allowed.push_back("motor");
+  const bool angle_check = info->needs_axis || c.kind == CheckKind::kMaxTiltDeg;
+  if (angle_check) allowed.push_back("source");
   for (const auto& item : node) {
     const std::string key = item.first.Scalar();
     if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
@@ -469,6 +471,12 @@ CheckSpec SpecReader::check(const YAML::Node& node, const std::string& path, con
                    .value_or(0.0);
   c.last_s = y_.number(node, "last_s", path, 1e-3, kMaxStepS).value_or(1.0);
   c.record_only = y_.boolean(node, "record_only", path, false);
+  const std::string source = y_.text(node, "source", path);
+  if (source == "controller") {
+    c.source = CheckSpec::Source::kController;
+  } else if (!source.empty() && source != "truth") {
+    y_.fail(node["source"], path + ".source", "'" + source + "' is not truth or controller");
+  }
   const bool needs_step =
       c.kind == CheckKind::kOvershootPercent || c.kind == CheckKind::kSettlingTimeS;
   if (needs_step &&

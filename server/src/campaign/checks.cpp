@@ -53,9 +53,34 @@ double first_fault(const StepTiming& timing) {
   return timing.fault_at_s.empty() ? -1.0 : timing.fault_at_s.front();
 }
 
+/// The series as the flight controller sees it: only samples with its estimate, the angle
+/// replaced by reference - its error (so every formula reads the same), altitude kept.
+RunTelemetry controller_view(const RunTelemetry& t) {
+  RunTelemetry v = t;
+  v.attitude.clear();
+  for (AttitudeSample s : t.attitude) {
+    if (!s.has_controller_error) continue;
+    for (std::size_t a = 0; a < 3; ++a) {
+      s.angle_deg[a] = s.reference_deg[a] - s.controller_error_deg[a];
+    }
+    v.attitude.push_back(s);
+  }
+  return v;
+}
+
 Measured measure(const CheckSpec& c, const StepSpec& step, const StepTiming& timing,
-                 const RunTelemetry& t, const Window& w) {
+                 const RunTelemetry& truth, const Window& w) {
   const int axis = c.axis;
+  const bool seen = c.source == CheckSpec::Source::kController;
+  const RunTelemetry view = seen ? controller_view(truth) : RunTelemetry{};
+  const RunTelemetry& t = seen ? view : truth;
+  if (seen && t.attitude.empty()) {
+    Measured m;
+    m.missing =
+        "the flight controller reported no attitude estimate (controller_state "
+        "error_from_controller) in the run";
+    return m;
+  }
   switch (c.kind) {
     case CheckKind::kMaxAbsErrorDeg:
       return over_attitude(
@@ -217,7 +242,8 @@ Measured measure(const CheckSpec& c, const StepSpec& step, const StepTiming& tim
 }
 
 std::string metric_words(const CheckSpec& c) {
-  const std::string axis = c.axis >= 0 ? std::string(" ") + kAxes[c.axis] : "";
+  const std::string axis = std::string(c.axis >= 0 ? std::string(" ") + kAxes[c.axis] : "") +
+                           (c.source == CheckSpec::Source::kController ? " (controller's)" : "");
   switch (c.kind) {
     case CheckKind::kMaxAbsErrorDeg:
       return "max |e|" + axis + " [deg]";
@@ -262,6 +288,13 @@ StepResult evaluate_step(const StepSpec& step, const StepTiming& timing,
       if (whole.contains(s.t_s)) worst = std::max(worst, std::abs(tracking_error_deg(s, a)));
     }
     r.metrics[std::string("max_abs_error_deg.") + kAxes[a]] = worst < 0.0 ? kNaN : worst;
+    double seen = -1.0;  // as the flight controller sees it, where it reported its estimate
+    for (const AttitudeSample& s : telemetry.attitude) {
+      if (whole.contains(s.t_s) && s.has_controller_error) {
+        seen = std::max(seen, std::abs(s.controller_error_deg[static_cast<std::size_t>(a)]));
+      }
+    }
+    if (seen >= 0.0) r.metrics[std::string("max_abs_error_deg.") + kAxes[a] + ".controller"] = seen;
   }
   for (const CheckSpec& c : step.checks) {
     const Window w{timing.start_s + c.window_from_s, timing.start_s + c.window_to_s};

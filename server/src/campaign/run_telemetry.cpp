@@ -20,7 +20,8 @@ void write_telemetry_csv(const std::string& path, const RunTelemetry& t) {
   if (!f) throw std::runtime_error(path + ": cannot write the run's telemetry");
   std::fprintf(f.get(),
                "t_s,pitch_deg,roll_deg,yaw_deg,ref_pitch_deg,ref_roll_deg,ref_yaw_deg,altitude_m,"
-               "ref_altitude_m,failsafe,cmd_1,cmd_2,cmd_3,cmd_4,cmd_5,cmd_6\n");
+               "ref_altitude_m,failsafe,cmd_1,cmd_2,cmd_3,cmd_4,cmd_5,cmd_6,ctrl_err_pitch_deg,"
+               "ctrl_err_roll_deg,ctrl_err_yaw_deg\n");
   std::size_t esc = 0;
   for (const AttitudeSample& s : t.attitude) {
     while (esc + 1 < t.esc.size() && t.esc[esc + 1].t_s <= s.t_s) ++esc;
@@ -30,6 +31,13 @@ void write_telemetry_csv(const std::string& path, const RunTelemetry& t) {
     for (std::size_t k = 0; k < 6; ++k) {
       const bool have = !t.esc.empty() && t.esc[esc].t_s <= s.t_s;
       std::fprintf(f.get(), ",%d", have ? t.esc[esc].command_raw[k] : 0);
+    }
+    for (std::size_t a = 0; a < 3; ++a) {
+      if (s.has_controller_error) {
+        std::fprintf(f.get(), ",%.5f", s.controller_error_deg[a]);
+      } else {
+        std::fputs(",nan", f.get());
+      }
     }
     std::fputc('\n', f.get());
   }

@@ -1,16 +1,16 @@
 #include "hilbench/server/campaign/sweep.hpp"
 
+#include <charconv>
 #include <random>
-#include <sstream>
 
 namespace hilbench::server::campaign {
 namespace {
 
+/// The shortest text that reads back as exactly v (so -0.3 stays "-0.3").
 std::string exact(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
 }
 
 void set_value(RunPlan& plan, const std::string& key, double v) {

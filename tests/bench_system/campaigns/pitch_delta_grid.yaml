@@ -4,7 +4,7 @@
 campaign: pitch_delta_grid
 description: six short hovers over delta_pitch in [-0.5, 0.5], loose checks
 runs:
-  - name: hover_delta
+  - name: hover
     sweep:
       grid: {perturbation.effectiveness_delta.pitch: [-0.5, -0.3, -0.1, 0.1, 0.3, 0.5]}
     steps:

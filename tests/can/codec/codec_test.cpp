@@ -10,6 +10,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "hilbench/can/nodes/attitude_estimate.hpp"
 #include "hilbench/dsdl/all.hpp"
 #include "hilbench/dsdl/registry.hpp"
 
@@ -479,6 +480,46 @@ TEST(Codec, DescribeFloatsRoundTrip) {
       << hilbench::can::codec::to_text(log);
   log.text = {0x01, 'a'};  // not printable: numbers
   EXPECT_NE(hilbench::can::codec::to_text(log).find("text=[1,97]"), std::string::npos);
+}
+
+// ---- hilbench.debug.AttitudeEstimate (20303): one classic frame, 1e-4 rad, saturated ----------
+
+TEST(Codec, AttitudeEstimateRoundTripsInOneClassicFrame) {
+  using dsdl::hilbench::debug::AttitudeEstimate;
+  namespace ae = hilbench::can::attitude_estimate;
+  static_assert(AttitudeEstimate::kDefaultDataTypeId == ae::kDataTypeId);
+  static_assert(AttitudeEstimate::kMaxBits == 48 && AttitudeEstimate::kMaxBytes == 6);
+  static_assert(
+      std::is_same_v<decltype(AttitudeEstimate::euler_100urad), std::array<std::int16_t, 3>>);
+  AttitudeEstimate e;
+  const double rad[3] = {0.0012345, -M_PI, 0.5};  // pitch, roll, yaw
+  for (std::size_t i = 0; i < 3; ++i) e.euler_100urad[i] = ae::to_units(rad[i]);
+  EXPECT_EQ(e.euler_100urad[0], 12);
+  EXPECT_EQ(e.euler_100urad[1], -31416);
+  EXPECT_EQ(e.euler_100urad[2], 5000);
+  for (bool tao : {true, false}) {
+    const std::vector<std::uint8_t> bytes = encoded(e, tao);
+    ASSERT_EQ(bytes.size(), 6u) << "6 payload bytes + the tail byte: one classic CAN frame";
+    // int16 little-endian, as DSDL lays out multi-byte fields.
+    EXPECT_EQ(bytes[0], 12);
+    EXPECT_EQ(bytes[1], 0);
+    EXPECT_EQ(decoded<AttitudeEstimate>(bytes, DecodeStatus::kOk, tao), e);
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(ae::to_rad(e.euler_100urad[i]), rad[i], 0.5e-4) << i;
+  }
+  // The resolution: rounding at most half a unit (0.0029 deg) anywhere in the range.
+  for (double r = -M_PI; r <= M_PI; r += 0.0123) {
+    EXPECT_LE(std::abs(ae::to_rad(ae::to_units(r)) - r), 0.5e-4 + 1e-12) << r;
+  }
+  EXPECT_EQ(ae::to_units(4.0), 32767);
+  EXPECT_EQ(ae::to_units(-4.0), -32768);
+  EXPECT_EQ(ae::to_units(std::numeric_limits<double>::quiet_NaN()), 0);
+  EXPECT_EQ(ae::to_units(std::numeric_limits<double>::infinity()), 32767);
+  // The extremes decode as they are.
+  EXPECT_EQ(decoded<AttitudeEstimate>(std::vector<std::uint8_t>{0xFF, 0x7F, 0x00, 0x80, 0, 0})
+                .euler_100urad,
+            (std::array<std::int16_t, 3>{32767, -32768, 0}));
 }
 
 }  // namespace

@@ -47,8 +47,9 @@ enum class EscArmingGate { kNone, kArmingStatus, kSafetyState };
 /// stick mapping, the battery. Defaults as in docs/can-interface.md.
 struct CanBenchConfig {
   LockstepLink link = LockstepLink::kDronecan;
-  bool fd = false;          ///< CAN FD frames (64-byte, no tail array optimization)
-  bool latency_tag = true;  ///< hexa-fc tags each RawCommand with its IMU sample
+  bool fd = false;                ///< CAN FD frames (64-byte, no tail array optimization)
+  bool latency_tag = true;        ///< hexa-fc tags each RawCommand with its IMU sample
+  bool attitude_estimate = true;  ///< hexa-fc sends its attitude estimate after each step
   /// The bus's nominal bit rate: the load figures and the overload warning (vcan and the
   /// multicast bus have none; `hilbench can bridge` enforces one).
   double bitrate_bps = 1e6;

@@ -61,6 +61,11 @@ struct CommandOutcome {
   std::array<char, 160> message{};
 };
 
+/// How old (bench time since it arrived) the flight controller's last AttitudeEstimate may be
+/// and still count as its current estimate in TelemetrySample: 0.1 s, 100 control periods of
+/// hexa-fc at 1 kHz, 5 at the slowest rate it allows (50 Hz).
+inline constexpr std::int64_t kFcEstimateMaxAge_ns = 100'000'000;
+
 /// One snapshot of the vehicle as the bench sees it, at the telemetry rate.
 struct TelemetrySample {
   std::uint64_t tick = 0;
@@ -96,6 +101,13 @@ struct TelemetrySample {
   std::uint16_t fc_vendor_status = 0;  ///< hexa-fc: its failsafe reason (docs/can-interface.md)
   bool fc_arming_heard = false;
   bool fc_armed = false;  ///< safety.ArmingStatus FULLY_ARMED
+  /// hilbench.debug.AttitudeEstimate: the flight controller's own attitude estimate (what its
+  /// controller was fed), paper order [pitch, roll, yaw], deg (1e-4 rad resolution on the bus).
+  /// have_fc_estimate: one arrived within the last kFcEstimateMaxAge_ns of bench time (and after
+  /// the last RESET and the last restart of the flight controller); false: fc_estimate_deg is
+  /// zero, never a stale value.
+  bool have_fc_estimate = false;
+  std::array<double, 3> fc_estimate_deg{};
   // bench state
   bool flight_controller_seen = false;
   bool paused = false;

@@ -93,6 +93,7 @@ class BenchPump {
   BusStatistics bus_;
   BusStatisticsSnapshot last_bus_;
   double peak_bus_load_ = 0.0;
+  double last_statistics_sim_s_ = 0.0;  ///< lockstep: bench time of the last statistics
   plant::LatencyHistogram window_wake_, window_step_, run_wake_, run_step_;
   std::uint64_t ticks_ = 0, overruns_ = 0, skipped_ = 0;
   TimingAnalysis timing_;

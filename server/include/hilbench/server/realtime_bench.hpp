@@ -107,6 +107,7 @@ class RealtimeBench {
   /// the flight controller's first tag, nor after a timeout until it is heard again; a timeout
   /// is counted and emits "lockstep_fc_timeout" (once per burst).
   void wait_for_flight_controller();
+  /// Samples the bench waited on (or found answered at once), and the waits that timed out.
   std::uint64_t lockstep_fc_waits() const { return fc_waits_; }
   std::uint64_t lockstep_fc_timeouts() const { return fc_timeouts_; }
 
@@ -230,6 +231,11 @@ class RealtimeBench {
   std::uint16_t fc_vendor_status_ = 0;
   bool fc_arming_heard_ = false;
   bool fc_armed_ = false;
+  // The flight controller's last hilbench.debug.AttitudeEstimate (rad, paper order) and the
+  // bench time it arrived; forgotten at RESET and when the controller restarts.
+  bool fc_estimate_heard_ = false;
+  std::array<double, 3> fc_estimate_rad_{};
+  std::int64_t fc_estimate_ns_ = 0;
   // lockstep (the bench thread only)
   bool lockstep_ = false;
   bool advance_active_ = false;

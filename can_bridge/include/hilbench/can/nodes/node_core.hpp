@@ -35,6 +35,8 @@ inline constexpr std::uint8_t kMedium = 16;     ///< sensors without a stated pr
 inline constexpr std::uint8_t kLow = 24;        ///< ESC telemetry, peripheral NodeStatus
 inline constexpr std::uint8_t kLowest = 31;     ///< flight controller NodeStatus
 inline constexpr std::uint8_t kService = 30;    ///< GetNodeInfo (as in the vectors)
+/// hilbench.debug.AttitudeEstimate, after RawCommand and LatencyTag
+inline constexpr std::uint8_t kAttitudeEstimate = 10;
 }  // namespace priority
 
 enum class NodeHealth : std::uint8_t { kOk = 0, kWarning = 1, kError = 2, kCritical = 3 };

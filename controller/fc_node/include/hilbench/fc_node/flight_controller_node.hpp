@@ -13,6 +13,9 @@
 //        armed, zeros while disarmed (ArduPilot with the safety off does the same)
 //        hilbench.debug.LatencyTag (priority 9, after each RawCommand, when send_latency_tag):
 //        the timestamp of the last RawIMU the step used and the command's transfer ID
+//        hilbench.debug.AttitudeEstimate (20303, priority 10, after each step's RawCommand and
+//        LatencyTag, when send_attitude_estimate): the attitude the step's controller was fed
+//        (the estimator's; the AHRS solution with use_ahrs_solution), [pitch, roll, yaw]
 //        safety.ArmingStatus and ardupilot.indication.SafetyState (SAFETY_OFF) at 2 Hz, and
 //        ArmingStatus at once at the first poll() after a disarm
 //        NodeStatus at 1 Hz (priority 31), GetNodeInfo answered; health and vendor status code
@@ -68,6 +71,9 @@ struct FlightControllerNodeConfig {
   /// Send hilbench.debug.LatencyTag after each RawCommand (the IMU sample it was computed from),
   /// for the bench's closed-loop latency measurement (docs/timing.md).
   bool send_latency_tag = true;
+  /// Send hilbench.debug.AttitudeEstimate after each step (the attitude the controller was fed),
+  /// for the bench's tracking error as the controller sees it (docs/can-interface.md).
+  bool send_attitude_estimate = true;
   double arming_status_rate_hz = 2.0;
   FailsafeConfig failsafe{};
   std::string instance = "hilbench";
@@ -96,6 +102,7 @@ struct FlightControllerCounters {
   std::uint64_t commands_sent = 0;
   std::uint64_t commands_rejected = 0;  ///< the transport refused the frame
   std::uint64_t latency_tags_sent = 0;
+  std::uint64_t attitude_estimates_sent = 0;
   std::uint64_t rejected_samples = 0;  ///< sensor values NaN/Inf (unknown) or not a rotation
   std::uint64_t node_info_requests = 0;
   std::uint64_t node_info_responses = 0;
@@ -144,6 +151,9 @@ class FlightControllerNode {
   const controller::AttitudeReference& reference() const { return reference_; }
   double thrust_demand_n() const { return thrust_n_; }
   const controller::FlightControlOutput& last_output() const { return output_; }
+  /// The attitude the last step()'s controller was fed ([pitch, roll, yaw], rad): what
+  /// hilbench.debug.AttitudeEstimate carries (before its 1e-4 rad rounding).
+  const Eigen::Vector3d& attitude_estimate_rad() const { return output_.measurement.angle_rad; }
   const controller::FlightControlState& control_state() const { return state_; }
   const FlightControllerCounters& counters() const { return counters_; }
   /// Nodes heard so far (up to kMaxDiscoveredNodes), in the order they were first heard.

@@ -63,8 +63,9 @@ inline constexpr std::array<TopicInfo, 11> kTopics{{
      qos_profile::kTelemetry, "RC channels sent and the attitude / altitude reference they encode"},
     {topic::kControllerState, "hilbench::ControllerState", "with vehicle_state (250 Hz)",
      qos_profile::kTelemetry,
-     "the flight controller as the bus shows it: armed, failsafe, tracking error (a flight "
-     "controller may publish its internals on it too)"},
+     "the flight controller as the bus shows it: armed, failsafe, tracking error against its own "
+     "estimate (hilbench.debug.AttitudeEstimate, error_from_controller) while a fresh one is on "
+     "the bus, else against the truth (a flight controller may publish its internals on it too)"},
     {topic::kBusStatistics, "hilbench::BusStatistics", "telemetry.statistics_rate_hz (1 Hz)",
      qos_profile::kStatus, "CAN bus load, errors and drops, busiest message types"},
     {topic::kTimingStatistics, "hilbench::TimingStatistics",

@@ -35,6 +35,7 @@ struct BenchAnnouncement {
   std::string bus;
   bool armed = false;
   bool flight_controller_seen = false;
+  bool lockstep = false;  ///< hilbench serve --lockstep: bench time moves by ADVANCE only
   double sim_time_s = 0.0;
   std::uint64_t heartbeat_seq = 0;
   double heard_ago_s = 0.0;  ///< wall seconds since it was last heard

@@ -3,7 +3,8 @@
 // a hilbench/command, every verdict comes from the bench's DDS telemetry (bench_client.hpp).
 //
 // One run on one bench, in order:
-//   1. RESET (the vehicle back to its start, faults cleared), CLEAR_FAULT all, SET_PARAMETER
+//   1. RESET (the vehicle back to its start, faults cleared), DISARM (the arm switch low: the
+//      flight controller arms on its edge), CLEAR_FAULT all, SET_PARAMETER
 //      with no name (the bench's startup configuration), the flight controller restarted
 //      (INJECT_FAULT fc_restart: uavcan.protocol.RestartNode; fc_restart_s to come back),
 //      SET_REFERENCE_PROGRAM level
@@ -47,12 +48,12 @@ struct RunnerOptions {
   /// Lockstep benches (hilbench serve --lockstep): bench time moves only by ADVANCE, faults
   /// and step ends fall on exact bench times, as fast as bench and flight controller allow.
   bool lockstep = false;
-  std::string out_dir;                 ///< results store, JUnit, report, runs/
-  double bench_wait_s = 20.0;          ///< for the benches to be heard at the start
-  double arm_timeout_s = 10.0;         ///< for the flight controller to report armed
-  double settle_s = 2.0;               ///< flight before the first step
-  double fc_restart_s = 0.5;           ///< after restarting the flight controller
-  double bench_lost_s = 3.0;           ///< no bench_status this long: the bench is gone
+  std::string out_dir;          ///< results store, JUnit, report, runs/
+  double bench_wait_s = 20.0;   ///< for the benches to be heard at the start
+  double arm_timeout_s = 10.0;  ///< for the flight controller to report armed
+  double settle_s = 2.0;        ///< flight before the first step
+  double fc_restart_s = 0.5;    ///< after restarting the flight controller
+  double bench_lost_s = 3.0;    ///< no bench_status this long: the bench is gone
   double command_timeout_s = 5.0;
   std::function<void(const RunnerProgress&)> on_progress;
   /// Called after a run's telemetry.csv is written (e.g. to plot it); folder is absolute.

@@ -89,6 +89,10 @@ struct CheckSpec {
   double band_deg = 0.0;       ///< kSettlingTimeS
   double last_s = 1.0;         ///< kSteadyStateErrorDeg
   bool record_only = false;    ///< judged and recorded, but a miss does not fail the run
+  /// Whose attitude the angle checks judge: the truth (vehicle_state) or the flight
+  /// controller's own estimate (controller_state with error_from_controller), as the paper's
+  /// hover experiment measured it.
+  enum class Source : std::uint8_t { kTruth, kController } source = Source::kTruth;
   SourcePlace place;
 };
 

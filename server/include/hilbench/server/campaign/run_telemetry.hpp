@@ -18,6 +18,10 @@ struct AttitudeSample {
   double altitude_reference_m = 0.0;
   int failsafe = 0;  ///< hilbench::Failsafe; 0 none
   bool fc_armed = false;
+  /// reference - the flight controller's own estimate, when it reported one (controller_state
+  /// error_from_controller); yaw wrapped.
+  std::array<double, 3> controller_error_deg{};
+  bool has_controller_error = false;
 };
 
 struct EscSample {
@@ -52,7 +56,8 @@ double tracking_error_deg(const AttitudeSample& s, int axis);
 
 /// Writes the attitude series (and the ESC commands held from the latest ESC sample) as CSV with
 /// a header: t_s, pitch_deg, roll_deg, yaw_deg, ref_pitch_deg, ref_roll_deg, ref_yaw_deg,
-/// altitude_m, ref_altitude_m, failsafe, cmd_1..cmd_6 (scripts/plot_campaign_run.py reads it).
+/// altitude_m, ref_altitude_m, failsafe, cmd_1..cmd_6, ctrl_err_{pitch,roll,yaw}_deg (the
+/// controller's own error, nan where it reported none) (scripts/plot_campaign_run.py reads it).
 void write_telemetry_csv(const std::string& path, const RunTelemetry& telemetry);
 
 }  // namespace hilbench::server::campaign

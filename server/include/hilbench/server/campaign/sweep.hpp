@@ -32,7 +32,8 @@ struct RunPlan {
   const RunSpec* spec = nullptr;  ///< into the CampaignSpec, which must outlive the plan
   int sweep_index = -1;
   std::uint64_t seed = 0;
-  /// The swept values as "key=value" assignments (precision 17), in parameter order.
+  /// The swept values as "key=value" assignments (the shortest text that reads back as the
+  /// exact value), in parameter order.
   std::vector<std::string> assignments;
   std::map<std::string, std::string> parameters;  ///< key -> value, for the results
 };
