@@ -164,7 +164,8 @@ int main(int argc, char** argv) {
   campaign_list_cmd->add_option("DIR", campaign.file, "directory of campaign files");
   campaign_run_cmd->add_option("--bench", campaign.bench_ids,
                                "run on this bench ID (repeatable; default: every bench heard)");
-  campaign_run_cmd->add_flag("--lockstep", campaign.lockstep, "drive lockstep benches (hilbench serve --lockstep) by ADVANCE");
+  campaign_run_cmd->add_flag("--lockstep", campaign.lockstep,
+                             "drive lockstep benches (hilbench serve --lockstep) by ADVANCE");
   campaign_run_cmd->add_option("--out", campaign.out_dir,
                                "output directory (default runs/campaign-NAME-UTC)");
   campaign_run_cmd
