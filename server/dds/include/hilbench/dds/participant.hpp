@@ -38,6 +38,7 @@
 // make_reader on a topic the permissions do not allow throw like any refused entity.
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -93,11 +94,20 @@ class DdsParticipant {
     using T = typename PubSubType::type;
     detail::ReaderCallback on_data;
     if (on_sample) {
-      // One sample buffer per reader, used only on the thread Fast DDS calls on_data from.
-      on_data = [sample = std::make_shared<T>(),
+      // One sample buffer per reader, and on_sample, taken one thread at a time: Fast DDS's
+      // documentation does not promise that a reader's data callbacks come from one thread
+      // only (each receive resource has its own), and the buffer would not survive two at
+      // once. A test with two remote writers saw no overlap; the lock, uncontended, costs tens
+      // of nanoseconds on a DDS thread.
+      struct Shared {
+        std::mutex mutex;
+        T sample;
+      };
+      on_data = [shared = std::make_shared<Shared>(),
                  on_sample = std::move(on_sample)](detail::ReaderCore& core) {
-        while (detail::take(core, sample.get())) {
-          on_sample(*sample);
+        std::lock_guard lock(shared->mutex);
+        while (detail::take(core, &shared->sample)) {
+          on_sample(shared->sample);
         }
       };
     }

@@ -9,7 +9,9 @@
 //   and take() then finds nothing (the callback took it). The callback must not block for long
 //   (it holds up that thread's reception), and must not destroy its own reader. Destroying the
 //   reader waits for a callback in progress, so it must not happen while holding a lock that the
-//   callback takes.
+//   callback takes. Calls of one reader's callback never overlap (the reader serializes
+//   them, whichever Fast DDS thread delivers), so a callback needs no lock for state only it
+//   touches.
 // Samples that only announce a disposed or unregistered instance carry no data and are skipped.
 // The reader owns its Fast DDS DataReader and keeps its participant alive, like DdsWriter.
 #include <cstddef>
