@@ -45,7 +45,7 @@ import textwrap
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plot_common import (PlotError, import_pyplot, is_number,  # noqa: E402
-                         reexec_with_system_python_if_needed, require)
+                         require, run_script)
 
 AXES = ("pitch", "roll", "yaw")
 AXIS_SUFFIXES = ("", "_no", "_rc", "_applied")  # u, u_NO, u_RC, u_applied
@@ -363,19 +363,7 @@ def plot_campaign(out_dir):
 
 
 def main(argv):
-    if len(argv) == 2 and argv[1] in ("-h", "--help"):
-        print(__doc__.strip())
-        return 0
-    if len(argv) != 2:
-        print(f"{PROG}: error: usage: {os.path.basename(argv[0])} OUT_DIR", file=sys.stderr)
-        return 2
-    reexec_with_system_python_if_needed(__file__)
-    try:
-        plot_campaign(argv[1])
-    except PlotError as exc:
-        print(f"{PROG}: error: {exc}", file=sys.stderr)
-        return 2
-    return 0
+    return run_script(argv, PROG, __doc__, "OUT_DIR", plot_campaign, __file__)
 
 
 if __name__ == "__main__":

@@ -33,7 +33,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plot_common import (PlotError, import_pyplot,  # noqa: E402
-                         reexec_with_system_python_if_needed, require)
+                         require, run_script)
 
 PROG = "plot_campaign_run"
 AXES = ("pitch", "roll", "yaw")
@@ -168,19 +168,7 @@ def plot_run(run_dir):
 
 
 def main(argv):
-    if len(argv) == 2 and argv[1] in ("-h", "--help"):
-        print(__doc__.strip())
-        return 0
-    if len(argv) != 2:
-        print(f"{PROG}: error: usage: {os.path.basename(argv[0])} RUN_FOLDER", file=sys.stderr)
-        return 2
-    reexec_with_system_python_if_needed(__file__)
-    try:
-        plot_run(argv[1])
-    except PlotError as exc:
-        print(f"{PROG}: error: {exc}", file=sys.stderr)
-        return 2
-    return 0
+    return run_script(argv, PROG, __doc__, "RUN_FOLDER", plot_run, __file__)
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-"""Helpers shared by the plotting scripts (plot_campaign.py, plot_timing.py).
+"""Helpers shared by the plotting scripts (plot_campaign.py, plot_campaign_run.py, plot_timing.py).
 
 Not a script itself: each plotting script puts its own directory on sys.path and imports this
 module, so it works from any working directory.
@@ -63,3 +63,22 @@ def import_pyplot():
             f"cannot import matplotlib/numpy with {sys.executable} ({exc}); install Debian's "
             f"python3-matplotlib (apt-get install python3-matplotlib)") from exc
     return plt, np
+
+
+def run_script(argv, prog, doc, argument, plot, script):
+    """The command line of a plotting script that takes one folder: -h/--help prints doc, a
+    wrong argument count is a usage error (status 2), a PlotError one error line (status 2).
+    script is the caller's __file__ (for the re-run with the system python)."""
+    if len(argv) == 2 and argv[1] in ("-h", "--help"):
+        print(doc.strip())
+        return 0
+    if len(argv) != 2:
+        print(f"{prog}: error: usage: {os.path.basename(argv[0])} {argument}", file=sys.stderr)
+        return 2
+    reexec_with_system_python_if_needed(script)
+    try:
+        plot(argv[1])
+    except PlotError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 2
+    return 0

@@ -2,6 +2,8 @@
 
 #include <set>
 
+#include "hilbench/server/campaign/yaml_reader.hpp"
+
 namespace hilbench::server {
 namespace {
 
@@ -15,15 +17,6 @@ std::string key_at(const std::string& file, const YAML::Node& map, const std::st
     if (item.first.Scalar() == key) return at(file, item.first);
   }
   return file;
-}
-
-bool is_safe_name(const std::string& name) {
-  if (name.empty() || name.size() > 64) return false;
-  for (char ch : name) {
-    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-';
-    if (!ok) return false;
-  }
-  return true;
 }
 
 std::string scalar(const std::string& file, const YAML::Node& parent, const char* key) {
@@ -62,7 +55,7 @@ Campaign load_campaign(const std::string& path, const ConfigTree& base,
   Campaign c;
   c.file = path;
   c.name = scalar(path, root, "campaign");
-  if (!is_safe_name(c.name)) {
+  if (!campaign::is_safe_name(c.name)) {
     const std::string where = root["campaign"] ? key_at(path, root, "campaign") : path + ":1";
     throw ConfigError(where + ": campaign: the name must be 1-64 characters of a-z 0-9 _ -");
   }
@@ -81,7 +74,7 @@ Campaign load_campaign(const std::string& path, const ConfigTree& base,
     reject_unknown(path, node, {"name", "description", "figure", "set"}, "run field ");
     CampaignRun run;
     run.name = scalar(path, node, "name");
-    if (!is_safe_name(run.name)) {
+    if (!campaign::is_safe_name(run.name)) {
       throw ConfigError(at(path, node) + ": name: '" + run.name +
                         "' must be 1-64 characters of a-z 0-9 _ - (it names the output folder)");
     }
