@@ -73,8 +73,12 @@ class RunExecution {
   RunResult execute(RunResult r);
 
  private:
+  /// The command, answered and accepted: else BenchLost (no answer, the bench not heard) or
+  /// RunError (refused; or no answer from a bench still heard within timeout_s, when given:
+  /// slow, not gone).
   CommandAnswer must(int kind, const std::string& what, const std::string& name = {},
-                     const std::array<double, 6>& values = {}, const std::string& text = {});
+                     const std::array<double, 6>& values = {}, const std::string& text = {},
+                     double timeout_s = 0.0);
   void alive() const;
   void sleep_until(Clock::time_point t) const;
   /// Until bench time base_s + offset_s: a real-time bench keeps pace with the wall clock, so
@@ -113,8 +117,11 @@ void RunExecution::sleep_until(Clock::time_point t) const {
 
 void RunExecution::advance(double seconds) {
   if (seconds < 1e-4) return;
+  // A lockstep bench may run slower than real time (it waits for the flight controller): allow
+  // lockstep_slowdown times the advance, then call the run an error rather than the bench lost.
   const CommandAnswer a =
-      must(kCommandAdvance, "ADVANCE " + std::to_string(seconds) + " s", {}, {seconds});
+      must(kCommandAdvance, "ADVANCE " + std::to_string(seconds) + " s", {}, {seconds}, {},
+           options_.command_timeout_s + options_.lockstep_slowdown * seconds);
   if (const std::size_t at = a.message.find("to t = "); at != std::string::npos) {
     bench_now_s_ = std::strtod(a.message.c_str() + at + 7, nullptr);
   }
@@ -129,11 +136,13 @@ void RunExecution::wait_until(double base_s, Clock::time_point wall_base, double
 }
 
 CommandAnswer RunExecution::must(int kind, const std::string& what, const std::string& name,
-                                 const std::array<double, 6>& values, const std::string& text) {
-  const CommandAnswer a =
-      client_.command(bench_, kind, name, values, text, options_.command_timeout_s);
+                                 const std::array<double, 6>& values, const std::string& text,
+                                 double timeout_s) {
+  const CommandAnswer a = client_.command(bench_, kind, name, values, text,
+                                          timeout_s > 0.0 ? timeout_s : options_.command_timeout_s);
   if (!a.answered) {
     alive();  // throws when the bench is gone
+    if (timeout_s > 0.0) throw RunError(what + ": " + a.message + " (the bench is still heard)");
     throw BenchLost(what + ": " + a.message);
   }
   if (!a.accepted) throw RunError(what + " refused by bench " + bench_ + ": " + a.message);

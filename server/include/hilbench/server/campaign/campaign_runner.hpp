@@ -55,6 +55,8 @@ struct RunnerOptions {
   double fc_restart_s = 0.5;    ///< after restarting the flight controller
   double bench_lost_s = 3.0;    ///< no bench_status this long: the bench is gone
   double command_timeout_s = 5.0;
+  /// An ADVANCE of T s may take command_timeout_s + lockstep_slowdown T of wall time.
+  double lockstep_slowdown = 20.0;
   std::function<void(const RunnerProgress&)> on_progress;
   /// Called after a run's telemetry.csv is written (e.g. to plot it); folder is absolute.
   std::function<void(const std::string& run_folder)> after_run;
