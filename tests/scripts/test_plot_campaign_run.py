@@ -21,11 +21,10 @@ import tempfile
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_test_support import matplotlib_available  # noqa: E402
+from plot_test_support import assert_png, matplotlib_available  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCRIPT = os.path.join(REPO, "scripts", "plot_campaign_run.py")
-PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 HAVE_MATPLOTLIB = matplotlib_available()
 BASE_COLUMNS = ["t_s", "pitch_deg", "roll_deg", "yaw_deg", "ref_pitch_deg", "ref_roll_deg",
                 "ref_yaw_deg", "altitude_m"]
@@ -69,10 +68,7 @@ class PlotCampaignRunTest(unittest.TestCase):
         return sorted(n for n in os.listdir(self.run_dir) if n.endswith(".png"))
 
     def assert_png(self, path):
-        self.assertTrue(os.path.isfile(path), f"{path} missing")
-        with open(path, "rb") as f:
-            self.assertEqual(f.read(8), PNG_MAGIC, f"{path} is not a PNG")
-        self.assertGreater(os.path.getsize(path), 1000, path)
+        assert_png(self, path)
 
     def assert_one_error(self, result, *parts):
         self.assertEqual(result.returncode, 2, result.stdout + result.stderr)

@@ -22,12 +22,11 @@ import tempfile
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_test_support import matplotlib_available  # noqa: E402
+from plot_test_support import assert_png, matplotlib_available  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCRIPT = os.path.join(REPO, "scripts", "plot_timing.py")
 MAKE_RUN = os.path.join(REPO, "tests", "timing", "data", "make_synthetic_run.py")
-PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 ALL_PLOTS = ["histogram_physics.png", "histogram_imu.png", "histogram_flight_controller.png",
              "histogram_closed_loop.png", "histogram_transit.png", "time_physics.png",
              "time_imu.png", "time_flight_controller.png", "time_closed_loop.png"]
@@ -75,10 +74,7 @@ class PlotTimingTest(unittest.TestCase):
         shutil.rmtree(self.root, ignore_errors=True)
 
     def assert_png(self, path):
-        self.assertTrue(os.path.isfile(path), f"{path} missing")
-        with open(path, "rb") as f:
-            self.assertEqual(f.read(8), PNG_MAGIC, f"{path} is not a PNG")
-        self.assertGreater(os.path.getsize(path), 1000, path)
+        assert_png(self, path)
 
     def assert_one_error(self, result, *parts):
         self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
