@@ -76,3 +76,4 @@ target_sources(dds_security_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dds/asan_d
 add_subdirectory(can)
 add_subdirectory(bench_system)
 add_subdirectory(timing)
+add_subdirectory(app)

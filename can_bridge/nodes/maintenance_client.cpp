@@ -1,12 +1,14 @@
 #include "hilbench/can/nodes/maintenance_client.hpp"
 
 #include "hilbench/can/nodes/acceptance_filters.hpp"
+#include "hilbench/dsdl/hilbench/debug/BenchClock.hpp"
 #include "hilbench/dsdl/hilbench/debug/InjectOverrun.hpp"
 #include "hilbench/dsdl/uavcan/protocol/RestartNode.hpp"
 
 namespace hilbench::can {
 namespace {
 
+using dsdl::hilbench::debug::BenchClock;
 using dsdl::hilbench::debug::InjectOverrun;
 using dsdl::uavcan::protocol::RestartNode;
 
@@ -40,6 +42,15 @@ bool MaintenanceClient::send_overrun(std::uint16_t stall_ms, std::int64_t now_ns
   // The priority of the flight controller's own commands: the stall should not wait behind the
   // traffic it is meant to disturb.
   return core_.publish(msg, priority::kEscCommand, now_ns);
+}
+
+bool MaintenanceClient::send_bench_clock(std::uint64_t bench_time_usec, std::int64_t now_ns) {
+  BenchClock msg;
+  msg.bench_time_usec = bench_time_usec;
+  ++counters_.clock_messages;
+  // Ahead of the tick's sensor frames: the flight controller's clock must be at the tick's time
+  // when its IMU sample arrives.
+  return core_.publish(msg, priority::kBenchClock, now_ns);
 }
 
 bool MaintenanceClient::accept(const CanFrame& frame, std::int64_t now_ns,

@@ -81,7 +81,8 @@ struct ServeOptions {
   bool no_record = false;
   bool no_dds = false;  ///< no DDS participant (the latency baseline without telemetry)
   std::string summary_file;
-  bool lockstep = false;  ///< realtime.lockstep=true: bench time moves only by ADVANCE
+  bool lockstep = false;   ///< realtime.lockstep=true: bench time moves only by ADVANCE
+  std::string fc_program;  ///< "" = none; else the flight controller this bench owns
 };
 
 struct RunOptions {

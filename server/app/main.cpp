@@ -127,6 +127,11 @@ int main(int argc, char** argv) {
   serve_cmd->add_flag("--no-dds", serve.no_dds,
                       "no DDS participant: no telemetry, no commands (a timing baseline)");
   serve_cmd->add_option("--summary", serve.summary_file, "write the JSON summary to FILE");
+  serve_cmd->add_option(
+      "--fc", serve.fc_program,
+      "own a flight-controller process on the bench's bus (a DroneCAN node taking --bus): "
+      "started with the bench; for hexa-fc, a campaign run's controller.* / failsafe.* keys "
+      "restart it with them (" HILBENCH_FC_EXECUTABLE ")");
   serve_cmd->add_flag("--lockstep", serve.lockstep,
                       "lockstep bench: bench time moves only by ADVANCE commands, as fast as the "
                       "CPU and the flight controller allow (realtime.lockstep=true)");

@@ -7,10 +7,13 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <memory>
 
 #include "bench_session.hpp"
 #include "commands.hpp"
+#include "owned_flight_controller.hpp"
 
 namespace hilbench::server {
 namespace {
@@ -28,7 +31,10 @@ int run_serve_command(const CommonOptions& common_options, const ServeOptions& o
   o.bench_id = options.bench_id;
   o.record = !options.no_record;
   o.dds = !options.no_dds;
-  o.command_line = "hilbench serve --bus " + options.bus + (options.lockstep ? " --lockstep" : "");
+  o.command_line = "hilbench serve --bus " + options.bus + (options.lockstep ? " --lockstep" : "") +
+                   (options.fc_program.empty() ? "" : " --fc " + options.fc_program);
+  // Declared before the session so that it outlives the bench server holding a pointer to it.
+  std::unique_ptr<OwnedFlightController> fc;
   BenchSession session(common, o);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -42,6 +48,29 @@ int run_serve_command(const CommonOptions& common_options, const ServeOptions& o
              session.profiles_path + ", profile " + session.config.dds.participant_profile + ")")
                 .c_str(),
       options.duration_s > 0 ? (", for " + std::to_string(options.duration_s) + " s").c_str() : "");
+  // The flight controller this bench owns, if any (--fc): hexa-fc gets the bench's own
+  // configuration, as `hilbench run` gives it; any other program only the bus.
+  if (!options.fc_program.empty()) {
+    // "hexa-fc" alone is the one built with this hilbench.
+    const std::string program =
+        options.fc_program == "hexa-fc" ? std::string(HILBENCH_FC_EXECUTABLE) : options.fc_program;
+    std::vector<std::string> argv = {program, "--bus", options.bus};
+    const bool hexa_fc = std::filesystem::path(program).filename() == "hexa-fc";
+    if (hexa_fc) {
+      argv.insert(argv.end(), {"--config-dir", common.config_dir});
+      for (const std::string& f : common.overlays) argv.insert(argv.end(), {"--overlay", f});
+      for (const std::string& s : common.assignments) argv.insert(argv.end(), {"--set", s});
+    }
+    fc = std::make_unique<OwnedFlightController>(argv, hexa_fc);
+    const std::string failure = fc->restart({});
+    if (!failure.empty()) {
+      std::fprintf(stderr, "hilbench serve: error: --fc %s: %s\n", options.fc_program.c_str(),
+                   failure.c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "hilbench serve: owns flight controller %s\n", fc->describe().c_str());
+    session.server->set_flight_controller_host(fc.get());
+  }
   session.server->run(g_stop, options.duration_s, [](const plant::SchedulingOutcome& s) {
     print_scheduling("hilbench serve", s);
   });

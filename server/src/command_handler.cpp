@@ -61,8 +61,31 @@ const char* command_kind_name(int kind) {
 // implemented yet") until the bench can do it.
 bool fault_implemented(FaultKind /*kind*/) { return true; }
 
+bool flight_controller_key(const std::string& key) {
+  return key.rfind("controller.", 0) == 0 || key.rfind("failsafe.", 0) == 0;
+}
+
+CommandReply CommandHandler::restart_owned_flight_controller() {
+  const std::string failure = host_->restart(fc_assignments_);
+  if (!failure.empty()) {
+    return answer(CommandResultCode::kRefused, "INJECT_FAULT fc_restart: " + failure);
+  }
+  std::string what;
+  for (const std::string& a : fc_assignments_) what += (what.empty() ? "" : ", ") + a;
+  return answer(CommandResultCode::kDone,
+                "fc_restart: restarted " + host_->describe() + " with " +
+                    (what.empty() ? std::string("the startup configuration") : what));
+}
+
 CommandReply CommandHandler::inject_fault(const CommandRequest& r) {
   const std::optional<FaultKind> kind = fault_kind_from_name(r.name);
+  // A restart applies the staged flight-controller configuration, as a reboot applies firmware
+  // parameters (and starts a process that has exited); with nothing new staged it is the
+  // RestartNode request below.
+  if (kind == FaultKind::kFcRestart && host_ != nullptr &&
+      (fc_assignments_ != host_->running_assignments() || !host_->running())) {
+    return restart_owned_flight_controller();
+  }
   if (!kind) {
     return answer(CommandResultCode::kInvalid,
                   "INJECT_FAULT: no fault named '" + r.name + "'; the faults: " + fault_names());
@@ -101,22 +124,68 @@ bool bench_may_set(const std::string& key) {
 
 CommandReply CommandHandler::set_parameter(const CommandRequest& r) {
   if (r.name.empty()) {
-    // Back to the configuration the bench started with: a campaign run starts from it.
-    const std::vector<std::string> none;
-    ConfigTree restored = initial_tree_;
-    std::swap(tree_, restored);
-    CommandReply reply = change_model(r, "", none);
-    if (!reply.pending) std::swap(tree_, restored);
-    return reply;
+    if (r.text.empty()) {
+      // Back to the configuration the bench started with: a campaign run starts from it.
+      CommandReply reply = install_model(r, initial_tree_);
+      if (reply.pending) {
+        fc_assignments_.clear();
+        staging_.reset();
+      }
+      return reply;
+    }
+    if (r.text == "begin") {
+      staging_ = Staging{initial_tree_, {}};
+      return answer(CommandResultCode::kDone,
+                    "SET_PARAMETER: staging from the startup configuration; keys are checked "
+                    "together and applied by \"commit\"");
+    }
+    if (r.text == "commit") {
+      if (!staging_) {
+        return answer(CommandResultCode::kRefused,
+                      "SET_PARAMETER commit: nothing staged (send \"begin\" first)");
+      }
+      Staging staged = std::move(*staging_);
+      staging_.reset();
+      CommandReply reply = install_model(r, std::move(staged.tree));
+      if (reply.pending) fc_assignments_ = std::move(staged.fc_assignments);
+      return reply;
+    }
+    return answer(CommandResultCode::kInvalid,
+                  "SET_PARAMETER with no name: text '" + r.text +
+                      "' is none of \"\" (the startup configuration), \"begin\", \"commit\"");
   }
-  if (r.name.find('=') != std::string::npos || !bench_may_set(r.name)) {
+  const bool for_flight_controller = flight_controller_key(r.name);
+  if (for_flight_controller && host_ == nullptr) {
+    return answer(CommandResultCode::kRefused,
+                  "SET_PARAMETER: '" + r.name +
+                      "' configures the flight controller, which this bench does not own; start "
+                      "the bench with `hilbench serve --fc PROGRAM` to let it restart its flight "
+                      "controller with a run's configuration, or start the flight controller "
+                      "with it");
+  }
+  if (r.name.find('=') != std::string::npos || (!bench_may_set(r.name) && !for_flight_controller)) {
     return answer(CommandResultCode::kInvalid,
                   "SET_PARAMETER: '" + r.name +
                       "' is not a key of the bench's model (vehicle.*, sensors.*, disturbance.*, "
-                      "perturbation.*, bench.seed); the flight controller's keys are set where "
-                      "it is started");
+                      "perturbation.*, bench.seed) nor of the flight controller's (controller.*, "
+                      "failsafe.*)");
   }
-  return change_model(r, r.name + "=" + (r.text.empty() ? number_text(r.values[0]) : r.text), {});
+  const std::string assignment =
+      r.name + "=" + (r.text.empty() ? number_text(r.values[0]) : r.text);
+  if (staging_) {
+    // Checked as a value here, against the other keys at "commit" (f_l > f_s, rates that divide).
+    try {
+      staging_->tree.apply_assignment(
+          assignment, "command " + std::to_string(r.id) + " (SET_PARAMETER, staged)");
+    } catch (const std::exception& e) {
+      return answer(CommandResultCode::kInvalid, e.what());
+    }
+    if (for_flight_controller) staging_->fc_assignments.push_back(assignment);
+    return answer(CommandResultCode::kDone, "SET_PARAMETER: staged " + assignment);
+  }
+  CommandReply reply = change_model(r, assignment, {});
+  if (reply.pending && for_flight_controller) fc_assignments_.push_back(assignment);
+  return reply;
 }
 
 CommandReply CommandHandler::set_reference_program(const CommandRequest& r) {
@@ -191,11 +260,20 @@ CommandReply CommandHandler::change_model(const CommandRequest& request,
                                           const std::vector<std::string>& more) {
   const std::string what = command_kind_name(request.kind);
   ConfigTree next = tree_;
-  BenchConfig next_config;
   try {
     const std::string origin = "command " + std::to_string(request.id) + " (" + what + ")";
     if (!assignment.empty()) next.apply_assignment(assignment, origin);
     for (const std::string& a : more) next.apply_assignment(a, origin);
+  } catch (const std::exception& e) {
+    return answer(CommandResultCode::kInvalid, e.what());
+  }
+  return install_model(request, std::move(next));
+}
+
+CommandReply CommandHandler::install_model(const CommandRequest& request, ConfigTree next) {
+  const std::string what = command_kind_name(request.kind);
+  BenchConfig next_config;
+  try {
     next_config = build_bench_config(next);
   } catch (const std::exception& e) {
     return answer(CommandResultCode::kInvalid, e.what());

@@ -132,11 +132,9 @@ RealtimeBench::RealtimeBench(const BenchConfig& config, boost::asio::io_context&
     telemetry_divider_ =
         std::gcd(telemetry_divider_, tick_divider(config.physics_rate_hz, rate_hz));
   }
-  controller_divider_ = tick_divider(config.physics_rate_hz, config.attitude.rate_hz);
+  controller_divider_ = simulation_->controller_divider;
   lockstep_ = config.realtime.lockstep;
-  // hexa-fc's rule (controller/fc_node/app/hexa_fc_main.cpp): one step per this many samples.
-  fc_divider_ = static_cast<std::uint64_t>(
-      std::max(1L, std::lround(config.imu.rate_hz / config.attitude.rate_hz)));
+  fc_divider_ = simulation_->fc_divider;
 }
 
 RealtimeBench::~RealtimeBench() {
@@ -214,6 +212,11 @@ void RealtimeBench::adopt_pending_simulation() {
   const VehicleSimulation* old = simulation_;
   simulation_ = next;
   pending_.store(nullptr, std::memory_order_release);
+  // The flight controller the new configuration describes (a bench that owns it restarts it
+  // with the same keys): when to send the true state, on which samples it steps.
+  controller_divider_ = next->controller_divider;
+  fc_divider_ = next->fc_divider;
+  side_->set_flight_controller(next->true_state_feedback, next->controller_rate_hz);
   if (old != initial_simulation_.get()) {
     retired_.store(const_cast<VehicleSimulation*>(old), std::memory_order_release);
   }
@@ -255,6 +258,7 @@ void RealtimeBench::apply(const BenchCommand& c) {
       paused_ = false;
       metrics_ = {};
       fc_estimate_heard_ = false;  // nothing the controller said before counts after a RESET
+      side_->forget_esc_commands();
       if (faults_->clear_all()) {
         sync_esc_faults();
         emit_event(EventSeverity::kInfo, "fault_cleared", "all faults cleared by RESET");
@@ -587,6 +591,11 @@ void RealtimeBench::tick(const plant::TickTiming& timing) {
   sim_ns_.store(static_cast<std::int64_t>(state_.tick) * to_ns(period_s),
                 std::memory_order_relaxed);
   imu_sent_ns_ = 0;
+  // A lockstep flight controller runs its clock on this (its failsafe timeouts count bench
+  // time): one frame per tick, ahead of the tick's sensor frames.
+  if (lockstep_) {
+    maintenance_->send_bench_clock(static_cast<std::uint64_t>(now_ns() / 1000), now_ns());
+  }
   io_.poll();
   // Every command received so far drives the rotors from this tick on.
   std::array<ClosedLoopMatch, 32> matches;

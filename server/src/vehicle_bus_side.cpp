@@ -82,6 +82,8 @@ plant::PowerParams power_params(const BenchConfig& config) {
 VehicleBusSide::VehicleBusSide(const BenchConfig& config, const plant::HexarotorPlant& plant,
                                can::Transport& transport)
     : config_(config),
+      true_state_feedback_(config.feedback == FeedbackMode::kTrueState),
+      controller_rate_hz_(config.attitude.rate_hz),
       nodes_(vehicle_nodes_config(config), transport),
       pilot_(config.altitude_hold),
       power_(power_params(config), plant.vehicle().rotor.drag_coefficient_nm_per_rad2_s2 *
@@ -152,7 +154,7 @@ void VehicleBusSide::publish_sticks(double time_s, const plant::PlantState& trut
   // stays disarmed (it re-arms only on command).
   const can::EscCounters& heard = nodes_.esc(0).counters();
   const std::uint64_t commands = heard.commands + heard.gated + heard.commands_not_for_us;
-  const double f_c = config_.attitude.rate_hz;
+  const double f_c = controller_rate_hz_;
   const auto since_start = static_cast<std::uint64_t>(std::ceil(time_s * f_c - 1e-6));
   constexpr double kMaxCommandRateHz = 2000.0;  // f_max
   const auto heard_long =
@@ -179,7 +181,7 @@ void VehicleBusSide::before_controller(double time_s, std::int64_t now_ns,
                                        const plant::PlantState& truth,
                                        const plant::ActuatorInput& actuators,
                                        bool controller_tick) {
-  if (controller_tick && config_.feedback == FeedbackMode::kTrueState) {
+  if (controller_tick && true_state_feedback_) {
     const Eigen::Quaterniond& q = truth.q_world_from_body;
     constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
     nodes_.ahrs().publish({q.x(), q.y(), q.z(), q.w()}, arr3(truth.omega_body_rad_s),

@@ -1,8 +1,10 @@
 #include "vehicle_simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "hilbench/controller/euler.hpp"
+#include "run_recorder.hpp"
 
 namespace hilbench::server {
 
@@ -12,7 +14,12 @@ VehicleSimulation::VehicleSimulation(const BenchConfig& config)
       mag(config.mag),
       disturbances(config.disturbance),
       loop(plant, imu, mag, disturbances,
-           {config.physics_rate_hz, config.imu.rate_hz, config.mag.rate_hz}) {}
+           {config.physics_rate_hz, config.imu.rate_hz, config.mag.rate_hz}),
+      true_state_feedback(config.feedback == FeedbackMode::kTrueState),
+      controller_rate_hz(config.attitude.rate_hz),
+      controller_divider(tick_divider(config.physics_rate_hz, config.attitude.rate_hz)),
+      fc_divider(static_cast<std::uint64_t>(
+          std::max(1L, std::lround(config.imu.rate_hz / config.attitude.rate_hz)))) {}
 
 plant::LockstepState VehicleSimulation::initial_state(const BenchConfig& config) const {
   plant::PlantState start;

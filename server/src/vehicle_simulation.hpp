@@ -22,6 +22,14 @@ struct VehicleSimulation {
   const plant::MagnetometerModel mag;
   const plant::DisturbanceModel disturbances;
   const plant::LockstepLoop loop;
+  /// What the bench's side of the bus needs of the flight controller this configuration
+  /// describes, adopted with the model (a run may change controller.feedback, controller.rate_hz
+  /// or sensors.imu.rate_hz): the true-state AHRS on or off, physics ticks per controller step,
+  /// and IMU samples per hexa-fc step (its rule, controller/fc_node/app/hexa_fc_main.cpp).
+  const bool true_state_feedback;
+  const double controller_rate_hz;
+  const std::uint64_t controller_divider;
+  const std::uint64_t fc_divider;
 };
 
 }  // namespace hilbench::server

@@ -18,6 +18,10 @@
 #   bench.system.lockstep_serve_mcast  serve --lockstep + hexa-fc + bench_probe (lockstep):
 #                                    ADVANCE 10 s answered at start + 10 s, hover, no FC
 #                                    timeout, the speed-up printed (lockstep_serve_mcast.sh)
+#   bench.system.campaign_lockstep_fc_mcast  serve --lockstep --fc hexa-fc + campaign run
+#                                    --lockstep: runs restart hexa-fc with their controller keys,
+#                                    IMU failsafe within 60 ms of bench time; a bench without
+#                                    --fc refuses such runs (campaign_lockstep_fc_mcast.sh)
 #   bench.system.serve_socketcan_uml serve_mcast's checks on SocketCAN vcan0 in the UML guest
 add_executable(bench_probe bench_probe.cpp probe_link.cpp telemetry_checks.cpp command_checks.cpp
                            fc_kill_checks.cpp lockstep_checks.cpp ${PROJECT_SOURCE_DIR}/tests/dds/asan_default_options.cpp)
@@ -44,6 +48,7 @@ bench_system_test(campaign_mcast 116 campaign_mcast.sh mcast:0 --overlay ${BENCH
 bench_system_test(campaign_benches_netns 121 campaign_benches_netns.sh mcast:0
                   --overlay ${BENCH_SYSTEM_HOVER})
 set_tests_properties(bench.system.campaign_benches_netns PROPERTIES TIMEOUT 200 SKIP_RETURN_CODE 77)
+bench_system_test(campaign_lockstep_fc_mcast 124 campaign_lockstep_fc_mcast.sh mcast:0)
 
 # The serve test on real SocketCAN (vcan0) in the User-Mode Linux guest, registered where
 # tests/can/system registers its UML tests (not under ASan: its shadow memory does not fit a

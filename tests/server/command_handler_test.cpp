@@ -580,8 +580,14 @@ TEST_F(CommandHandlerTest, SetParameterOfTheModelInstallsIt) {
 }
 
 TEST_F(CommandHandlerTest, SetParameterOutsideTheModelIsInvalidNamingTheKey) {
-  expect_invalid(send(CommandKindCode::kSetParameter, {}, "controller.mode", "lqr"),
-                 {"controller.mode", "not a key of the bench's model"});
+  expect_invalid(send(CommandKindCode::kSetParameter, {}, "can.link", "direct"),
+                 {"can.link", "not a key of the bench's model"});
+  // A flight controller's key: refused by a bench that does not own its flight controller.
+  const CommandReply r = send(CommandKindCode::kSetParameter, {}, "controller.mode", "lqr");
+  EXPECT_FALSE(r.pending);
+  EXPECT_EQ(r.result, CommandResultCode::kRefused) << r.message;
+  EXPECT_TRUE(contains(r.message, "controller.mode")) << r.message;
+  EXPECT_TRUE(contains(r.message, "hilbench serve --fc")) << r.message;
   expect_invalid(send(CommandKindCode::kSetParameter, {1}, "perturbation.no_such_key"),
                  {"perturbation.no_such_key"});
   expect_invalid(send(CommandKindCode::kSetParameter, {1}, "perturbation.mass_scale=2"),
@@ -804,6 +810,136 @@ TEST_F(LockstepCommandTest, WithoutAFlightControllerTheBenchDoesNotWait) {
   EXPECT_EQ(advance_all(solo), ticks_of(1.0));
   EXPECT_EQ(solo.bench().lockstep_fc_waits(), 0u);
   EXPECT_EQ(solo.bench().lockstep_fc_timeouts(), 0u);
+}
+
+}  // namespace
+}  // namespace hilbench::server
+
+// --- a bench that owns its flight controller (serve --fc): staged keys, fc_restart -----------
+
+namespace hilbench::server {
+namespace {
+
+/// Records what the handler asks of the flight-controller process; restart() fails on demand.
+class RecordingHost final : public FlightControllerHost {
+ public:
+  const std::vector<std::string>& running_assignments() const override { return running; }
+  std::string restart(const std::vector<std::string>& assignments) override {
+    restarts.push_back(assignments);
+    if (!failure.empty()) return failure;
+    running = assignments;
+    alive = true;
+    return "";
+  }
+  bool running() override { return alive; }
+  std::string describe() const override { return "hexa-fc (pid 42)"; }
+
+  std::vector<std::string> running;
+  std::vector<std::vector<std::string>> restarts;
+  std::string failure;
+  bool alive = true;
+};
+
+class OwnedFlightControllerTest : public CommandHandlerTest {
+ protected:
+  void SetUp() override {
+    CommandHandlerTest::SetUp();
+    handler_->set_flight_controller_host(&host_);
+  }
+  CommandReply set(const std::string& key, const std::string& value) {
+    return send(CommandKindCode::kSetParameter, {}, key, value);
+  }
+  CommandReply staging(const std::string& word) {
+    return send(CommandKindCode::kSetParameter, {}, "", word);
+  }
+  CommandReply fc_restart() { return send(CommandKindCode::kInjectFault, {}, "fc_restart"); }
+  void expect_done_now(const CommandReply& r, const std::string& part) {
+    EXPECT_FALSE(r.pending) << r.message;
+    EXPECT_EQ(r.result, CommandResultCode::kDone) << r.message;
+    EXPECT_TRUE(contains(r.message, part)) << "expected '" << part << "' in: " << r.message;
+  }
+  RecordingHost host_;
+};
+
+TEST_F(OwnedFlightControllerTest, KeysSetOneByOneAreCheckedAloneSoStagingChecksThemTogether) {
+  // The paper's moderate compensator: f_l = 50 above f_s = 10, but f_l = 50 alone is below the
+  // startup f_s = 200, so setting it first fails on its own ...
+  expect_invalid(set("controller.compensator.pitch.f_l_rad_s", "50"), {"f_l_rad_s", "f_s_rad_s"});
+  // ... and staged, the pair is checked together at commit.
+  expect_done_now(staging("begin"), "staging");
+  expect_done_now(set("controller.compensator.pitch.f_l_rad_s", "50"), "staged");
+  expect_done_now(set("controller.compensator.pitch.f_s_rad_s", "10"), "staged");
+  expect_done_now(set("perturbation.mass_scale", "1.2"), "staged");
+  EXPECT_TRUE(queue_empty());  // nothing applied before commit
+  expect_pending(staging("commit"));
+  EXPECT_EQ(next_queued().kind, BenchCommandKind::kSetModel);
+  EXPECT_EQ(handler_->tree().find("perturbation.mass_scale")->value.Scalar(), "1.2");
+  EXPECT_EQ(handler_->staged_fc_assignments(),
+            (std::vector<std::string>{"controller.compensator.pitch.f_l_rad_s=50",
+                                      "controller.compensator.pitch.f_s_rad_s=10"}));
+}
+
+TEST_F(OwnedFlightControllerTest, ACommitWithABrokenRuleIsInvalidAndAppliesNothing) {
+  expect_done_now(staging("begin"), "staging");
+  expect_done_now(set("controller.compensator.roll.f_l_rad_s", "5"), "staged");
+  expect_invalid(staging("commit"), {"controller.compensator.roll.f_l_rad_s", "f_s_rad_s"});
+  EXPECT_TRUE(queue_empty());
+  EXPECT_TRUE(handler_->staged_fc_assignments().empty());
+  // The staging is over: another commit has nothing to apply.
+  const CommandReply again = staging("commit");
+  EXPECT_EQ(again.result, CommandResultCode::kRefused) << again.message;
+  EXPECT_TRUE(contains(again.message, "begin")) << again.message;
+  expect_invalid(staging("apply"), {"'apply'", "begin", "commit"});
+  expect_invalid(set("controller.rate_hz", "fast"), {"controller.rate_hz"});
+}
+
+TEST_F(OwnedFlightControllerTest, FcRestartStartsTheProcessWithTheStagedKeysOnlyWhenTheyChanged) {
+  expect_done_now(staging("begin"), "staging");
+  expect_done_now(set("controller.mode", "lqr"), "staged");
+  expect_done_now(set("controller.feedback", "true_state"), "staged");
+  expect_pending(staging("commit"));
+  (void)next_queued();
+  const CommandReply restarted = fc_restart();
+  expect_done_now(restarted, "restarted hexa-fc (pid 42) with controller.mode=lqr");
+  ASSERT_EQ(host_.restarts.size(), 1u);
+  EXPECT_EQ(host_.restarts[0],
+            (std::vector<std::string>{"controller.mode=lqr", "controller.feedback=true_state"}));
+  EXPECT_TRUE(queue_empty());  // a process restart, not a RestartNode request
+  // The same keys again: the process runs with them, so fc_restart is the RestartNode request.
+  expect_pending(fc_restart());
+  EXPECT_EQ(next_queued().kind, BenchCommandKind::kInjectFault);
+  EXPECT_EQ(host_.restarts.size(), 1u);
+  // Back to the startup configuration: the next restart drops the keys.
+  expect_pending(send(CommandKindCode::kSetParameter));
+  (void)next_queued();
+  expect_done_now(fc_restart(), "the startup configuration");
+  ASSERT_EQ(host_.restarts.size(), 2u);
+  EXPECT_TRUE(host_.restarts[1].empty());
+}
+
+TEST_F(OwnedFlightControllerTest, AnExitedProcessIsStartedAgainAndAFailedStartIsRefused) {
+  host_.alive = false;
+  expect_done_now(fc_restart(), "restarted");
+  EXPECT_EQ(host_.restarts.size(), 1u);
+  host_.alive = false;
+  host_.failure = "hexa-fc exited 2 at start";
+  const CommandReply r = fc_restart();
+  EXPECT_EQ(r.result, CommandResultCode::kRefused) << r.message;
+  EXPECT_TRUE(contains(r.message, "exited 2 at start")) << r.message;
+}
+
+TEST_F(OwnedFlightControllerTest, TheTrueStateFeedbackOfARunReachesTheBenchsSideOfTheBus) {
+  // controller.feedback true_state: the bench sends ahrs.Solution on controller ticks once the
+  // committed model is in use (the startup configuration flies on the estimator).
+  ASSERT_EQ(config_.feedback, FeedbackMode::kEstimator);
+  auto solutions = [&] { return bench().bus_side().nodes().ahrs().core().counters().tx_transfers; };
+  for (int i = 0; i < 20; ++i) harness_->tick();
+  const std::uint64_t on_the_estimator = solutions();
+  expect_done_now(staging("begin"), "staging");
+  expect_done_now(set("controller.feedback", "true_state"), "staged");
+  expect_pending(staging("commit"));
+  for (int i = 0; i < 20; ++i) harness_->tick();
+  EXPECT_GE(solutions(), on_the_estimator + 10);  // one per controller tick (1 kHz)
 }
 
 }  // namespace

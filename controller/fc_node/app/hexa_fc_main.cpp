@@ -9,8 +9,12 @@
 // descends with the IMU silent (no sample to trigger a step), the steps themselves; arming and
 // failsafe changes are logged on stderr from that timer.
 //
+// Against a lockstep bench (--lockstep, or realtime.lockstep in its configuration) its clock is
+// the bench's time (hilbench.debug.BenchClock, once per physics tick): its failsafe timeouts
+// count bench time, and it stands still while the bench is held.
+//
 //   hexa-fc --bus socketcan:vcan0 [--config-dir DIR] [--overlay FILE ...] [--set key=value ...]
-//           [--duration S]
+//           [--lockstep] [--duration S]
 #include <time.h>
 
 #include <CLI/CLI.hpp>
@@ -44,6 +48,10 @@ int main(int argc, char** argv) {
   app.add_option("--config-dir", config_dir, "configuration directory")->capture_default_str();
   app.add_option("--overlay", overlays, "merge a YAML file over the config directory (repeatable)");
   app.add_option("--set", assignments, "override a configuration key (repeatable)");
+  bool lockstep_flag = false;
+  app.add_flag("--lockstep", lockstep_flag,
+               "against a lockstep bench (hilbench serve --lockstep): the clock is the bench's "
+               "hilbench.debug.BenchClock (realtime.lockstep=true)");
   app.add_option("--duration", duration_s, "stop after this many seconds (0: on SIGINT/SIGTERM)")
       ->check(CLI::Range(0.0, 86400.0));
   try {
@@ -53,6 +61,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (lockstep_flag) assignments.push_back("realtime.lockstep=true");
     const server::BenchConfig config =
         server::build_bench_config(server::load_config(config_dir, overlays, assignments));
     const controller::FlightControlStack stack(server::flight_control_config(config));
@@ -80,10 +89,14 @@ int main(int argc, char** argv) {
     transport->set_filters(filters);  // in the kernel on SocketCAN
     const auto divider = static_cast<std::uint64_t>(
         std::max(1L, std::lround(config.imu.rate_hz / config.attitude.rate_hz)));
+    // The node's clock: the steady clock, or on a lockstep bench the bench's time
+    // (hilbench.debug.BenchClock), which stands still while the bench is held between advances.
+    const bool lockstep = config.realtime.lockstep;
+    const auto clock_ns = [&] { return lockstep ? fc.bench_clock_ns() : can::monotonic_ns(); };
     std::uint64_t last_imu = 0;
     transport->start([&](const can::CanFrame& frame) {
-      const std::int64_t now = can::monotonic_ns();
-      fc.accept(frame, now);
+      fc.accept(frame, clock_ns());
+      const std::int64_t now = clock_ns();
       const std::uint64_t imu = fc.counters().imu_samples;
       if (imu != last_imu) {
         last_imu = imu;
@@ -91,9 +104,10 @@ int main(int argc, char** argv) {
       }
       fc.poll(now);
     });
-    std::fprintf(stderr, "hexa-fc: node %d on %s, loop every %llu IMU sample(s)\n",
+    std::fprintf(stderr, "hexa-fc: node %d on %s, loop every %llu IMU sample(s)%s\n",
                  config.can.fc_node_id, transport->name().c_str(),
-                 static_cast<unsigned long long>(divider));
+                 static_cast<unsigned long long>(divider),
+                 lockstep ? ", lockstep: clock on the bench's BenchClock" : "");
 
     boost::asio::signal_set signals(io, SIGINT, SIGTERM);
     signals.async_wait([&io](const boost::system::error_code&, int) { io.stop(); });
@@ -103,12 +117,12 @@ int main(int argc, char** argv) {
     using Clock = std::chrono::steady_clock;
     const auto period = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(1.0 / config.attitude.rate_hz));
-    fc_node::FcStateLog state_log(can::monotonic_ns());
+    fc_node::FcStateLog state_log(clock_ns());
     std::uint64_t timer_steps = 0;
     boost::asio::steady_timer control_timer(io);
     Clock::time_point next_tick = Clock::now();
     std::function<void()> tick = [&] {
-      const std::int64_t now = can::monotonic_ns();
+      const std::int64_t now = clock_ns();
       fc.poll(now);
       if (fc.wants_timer_step(now)) {
         fc.step(now);
@@ -145,7 +159,7 @@ int main(int argc, char** argv) {
     }
     io.run();
     transport->close();
-    state_log.update(fc, can::monotonic_ns());
+    state_log.update(fc, clock_ns());
     const can::RxCounters& rx = fc.core().reassembly_counters();
     const can::TransportStats tx = transport->stats();
     std::fprintf(stderr,

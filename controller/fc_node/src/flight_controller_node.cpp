@@ -13,6 +13,7 @@
 #include "hilbench/dsdl/ardupilot/indication/SafetyState.hpp"
 #include "hilbench/dsdl/dronecan/sensors/rc/RCInput.hpp"
 #include "hilbench/dsdl/hilbench/debug/AttitudeEstimate.hpp"
+#include "hilbench/dsdl/hilbench/debug/BenchClock.hpp"
 #include "hilbench/dsdl/hilbench/debug/InjectOverrun.hpp"
 #include "hilbench/dsdl/hilbench/debug/LatencyTag.hpp"
 #include "hilbench/dsdl/uavcan/equipment/ahrs/MagneticFieldStrength2.hpp"
@@ -31,6 +32,7 @@ namespace ahrs = dsdl::uavcan::equipment::ahrs;
 using can::TransferKind;
 using dsdl::ardupilot::indication::SafetyState;
 using dsdl::dronecan::sensors::rc::RCInput;
+using dsdl::hilbench::debug::BenchClock;
 using dsdl::hilbench::debug::InjectOverrun;
 using dsdl::uavcan::equipment::esc::RawCommand;
 using dsdl::uavcan::equipment::safety::ArmingStatus;
@@ -48,6 +50,7 @@ constexpr can::Subscription kSubscriptions[] = {
     {TransferKind::kMessage, ahrs::Solution::kDefaultDataTypeId, ahrs::Solution::kSignature},
     {TransferKind::kMessage, NodeStatus::kDefaultDataTypeId, NodeStatus::kSignature},
     {TransferKind::kMessage, InjectOverrun::kDefaultDataTypeId, InjectOverrun::kSignature},
+    {TransferKind::kMessage, BenchClock::kDefaultDataTypeId, BenchClock::kSignature},
     {TransferKind::kServiceRequest, RestartNode::kDefaultDataTypeId, RestartNode::kSignature},
 };
 
@@ -109,6 +112,8 @@ void FlightControllerNode::accept(const can::CanFrame& frame, std::int64_t now_n
   } else if (t->header.kind == TransferKind::kMessage &&
              dtid == InjectOverrun::kDefaultDataTypeId) {
     on_inject_overrun(*t);
+  } else if (t->header.kind == TransferKind::kMessage && dtid == BenchClock::kDefaultDataTypeId) {
+    on_bench_clock(*t);
   }
 }
 
@@ -290,6 +295,18 @@ void FlightControllerNode::on_inject_overrun(const can::ReceivedTransfer& t) {
     return;
   }
   pending_stall_ns_ = std::int64_t{std::min(msg.stall_ms, kMaxStallMs)} * 1'000'000;
+}
+
+void FlightControllerNode::on_bench_clock(const can::ReceivedTransfer& t) {
+  BenchClock msg;
+  if (!can::decode_transfer(t, msg)) {
+    core_.count_decode_error();
+    return;
+  }
+  ++counters_.bench_clocks;
+  // 56 bits of microseconds fit an int64 of nanoseconds for 292 years.
+  const auto ns = static_cast<std::int64_t>(msg.bench_time_usec) * 1000;
+  bench_clock_ns_ = ns;  // the latest: a bench started again starts its time again
 }
 
 void FlightControllerNode::announce_status(std::int64_t now_ns) {

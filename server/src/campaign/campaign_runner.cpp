@@ -155,11 +155,26 @@ RunResult RunExecution::execute(RunResult r) {
   client_.start_capture(bench_);
   must(hilbench::COMMAND_RESET, "RESET");
   must(hilbench::COMMAND_CLEAR_FAULT, "CLEAR_FAULT all", "all");
-  must(hilbench::COMMAND_SET_PARAMETER, "SET_PARAMETER (the bench's startup configuration)");
+  // The run's configuration: the startup one with the run's keys, staged and applied together
+  // ("commit" checks the rules between keys: a compensator's f_l above its f_s whichever is set
+  // first).
+  must(hilbench::COMMAND_SET_PARAMETER, "SET_PARAMETER begin", {}, {}, "begin");
+  for (const auto& [key, value] : run_parameters(campaign_, plan_)) {
+    // As written, in text: a number through a double would lose digits (seeds are integers).
+    // A bench that owns its flight controller stages controller.* / failsafe.* keys for the
+    // restart below; any other bench refuses them (the run is then an error, never a pass).
+    must(hilbench::COMMAND_SET_PARAMETER, "SET_PARAMETER " + key + "=" + value, key, {}, value);
+  }
+  must(hilbench::COMMAND_SET_PARAMETER, "SET_PARAMETER commit (the run's configuration)", {}, {},
+       "commit");
+  // Level, at the altitude the pilot has, until the first step: not the configured signals
+  // (a flight controller that arms on the switch at once would fly them while it settles).
+  must(hilbench::COMMAND_SET_REFERENCE_PROGRAM, "SET_REFERENCE_PROGRAM (level)", {}, {},
+       encode_step_reference(StepReference{}));
   // The flight controller starts afresh too (uavcan.protocol.RestartNode, the fc_restart
-  // action): its estimator and integrators would otherwise carry the previous run over (after
-  // a crash, a tilted estimate flies the next run away). A bench that cannot restart it says
-  // so in a note.
+  // action; on a bench that owns it and has staged keys, a new process with them): its
+  // estimator and integrators would otherwise carry the previous run over (after a crash, a
+  // tilted estimate flies the next run away). A bench that cannot restart it says so in a note.
   {
     const CommandAnswer a = client_.command(bench_, hilbench::COMMAND_INJECT_FAULT, "fc_restart",
                                             {}, {}, options_.command_timeout_s);
@@ -168,13 +183,6 @@ RunResult RunExecution::execute(RunResult r) {
       notes_.push_back("the flight controller was not restarted before the run: " + a.message);
     }
     if (a.accepted) wait_until(a.bench_time_s, Clock::now(), options_.fc_restart_s);
-  }
-  // Level, at the altitude the pilot has, until the first step: not the configured signals.
-  must(hilbench::COMMAND_SET_REFERENCE_PROGRAM, "SET_REFERENCE_PROGRAM (level)", {}, {},
-       encode_step_reference(StepReference{}));
-  for (const auto& [key, value] : run_parameters(campaign_, plan_)) {
-    // As written, in text: a number through a double would lose digits (seeds are integers).
-    must(hilbench::COMMAND_SET_PARAMETER, "SET_PARAMETER " + key + "=" + value, key, {}, value);
   }
   // The switch low for a few RC frames, then high: the rising edge a flight controller
   // restarted (RestartNode) since its last arming needs (vehicle_bus_side.cpp).
@@ -315,14 +323,16 @@ std::vector<std::string> keys_a_bench_cannot_set(const CampaignSpec& campaign) {
     if (plan.sweep_index > 0) continue;  // every member of a sweep sets the same keys
     std::string keys;
     for (const auto& [key, value] : run_parameters(campaign, plan)) {
-      if (!bench_may_set(key)) keys += (keys.empty() ? "" : ", ") + key;
+      if (!bench_may_set(key) && !flight_controller_key(key))
+        keys += (keys.empty() ? "" : ", ") + key;
     }
     std::string why;
     if (!keys.empty()) {
       why = "sets " + keys +
-            ", which are not the bench's model (a running bench changes vehicle.*, sensors.*, "
-            "disturbance.*, perturbation.* and bench.seed; start the bench and the flight "
-            "controller with the others)";
+            ", which are neither the bench's model (a running bench changes vehicle.*, "
+            "sensors.*, disturbance.*, perturbation.* and bench.seed) nor the flight "
+            "controller's (controller.*, failsafe.*: a bench started with --fc restarts its "
+            "flight controller with them); start the bench and the flight controller with them";
     }
     if (plan.spec->steps.empty()) {
       why += std::string(why.empty() ? "" : "; ") +

@@ -1,5 +1,6 @@
 add_executable(can_nodes_tests node_core_test.cpp esc_node_test.cpp flight_controller_node_test.cpp
                                flight_controller_failsafe_test.cpp arming_supervisor_test.cpp
+                               flight_controller_lockstep_clock_test.cpp
                                sensor_nodes_test.cpp
                                bus_monitor_test.cpp)
 target_link_libraries(can_nodes_tests PRIVATE hilbench_can_nodes hilbench_fc_node

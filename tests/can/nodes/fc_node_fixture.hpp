@@ -40,7 +40,9 @@ class FcNodeTest : public ::testing::Test {
     link_.reset();
     link_ = bus_.attach("inproc:fc");
     fc_ = std::make_unique<FlightControllerNode>(config, stack_, *link_, false);
-    link_->start([this](const can::CanFrame& f) { fc_->accept(f, f.timestamp_ns); });
+    link_->start([this](const can::CanFrame& f) {
+      fc_->accept(f, bench_clock_ ? fc_->bench_clock_ns() : f.timestamp_ns);
+    });
   }
   void send_rc(std::array<std::uint16_t, 8> ch, std::int64_t t_ns, bool receiver_failsafe = false) {
     using dsdl::dronecan::sensors::rc::RCInput;
@@ -103,6 +105,8 @@ class FcNodeTest : public ::testing::Test {
   std::unique_ptr<FlightControllerNode> fc_;
   std::uint8_t tid_ = 0;
   std::uint8_t imu_tid_ = 0;
+  /// Frames are accepted at the node's bench clock (hexa-fc --lockstep), not at their arrival.
+  bool bench_clock_ = false;
 };
 
 }  // namespace hilbench::fc_node::testing

@@ -31,6 +31,10 @@ class BenchServer {
   void add_observer(BenchObserver* observer) { pump_.add_observer(observer); }
   /// Thread-safe (serialised): any front end may call it.
   CommandReply command(const CommandRequest& request);
+  /// See CommandHandler::set_flight_controller_host; call before run().
+  void set_flight_controller_host(FlightControllerHost* host) {
+    handler_.set_flight_controller_host(host);
+  }
   /// A fresh command ID for front ends that have none of their own.
   std::uint32_t next_command_id() { return next_id_.fetch_add(1) + 1; }
 

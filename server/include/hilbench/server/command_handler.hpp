@@ -24,18 +24,26 @@
 //                     message when one is wrong, REFUSED "not implemented yet" for the faults
 //                     this bench cannot inject yet (fault_implemented())
 //   CLEAR_FAULT       name a fault's name or "all"
+//   SET_PARAMETER     name a key (bench_may_set(); flight_controller_key() too on a bench that
+//                     owns its flight controller), text its value (or values[0]); no name and
+//                     text "": back to the startup configuration (flight-controller keys
+//                     dropped); text "begin": stage from the startup configuration (keys are
+//                     then answered DONE "staged", checked as values only) until text "commit"
+//                     checks them together and applies them as one model change
 //   ADVANCE           values[0] seconds of bench time in (0, 3600] (INVALID otherwise); REFUSED on
 //                     a real-time bench (realtime.lockstep false); the real-time thread refuses a
 //                     second one while one runs and answers DONE when the target is reached
 // A model change builds a new plant/disturbance model here and hands it to the real-time thread.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "hilbench/server/bench_config.hpp"
 #include "hilbench/server/bench_pump.hpp"
 #include "hilbench/server/config_tree.hpp"
 #include "hilbench/server/fault_catalog.hpp"
+#include "hilbench/server/flight_controller_host.hpp"
 #include "hilbench/server/realtime_bench.hpp"
 
 namespace hilbench::server {
@@ -100,14 +108,25 @@ class CommandHandler {
   CommandReply handle(const CommandRequest& request);
   /// The configuration the bench's model is built from now.
   const ConfigTree& tree() const { return tree_; }
+  /// The flight-controller process this bench owns (nullptr: none, the default). With one,
+  /// SET_PARAMETER also takes flight_controller_key()s: they are staged (and the bench's own
+  /// side, e.g. the true-state AHRS of controller.feedback, adopts them at once), and
+  /// INJECT_FAULT fc_restart restarts the process with them when they differ from what it runs
+  /// with (otherwise it is the RestartNode request as on any bench). Not owned.
+  void set_flight_controller_host(FlightControllerHost* host) { host_ = host; }
+  /// The flight controller's assignments staged since the startup configuration.
+  const std::vector<std::string>& staged_fc_assignments() const { return fc_assignments_; }
 
  private:
   CommandReply change_model(const CommandRequest& request, const std::string& assignment_a,
                             const std::vector<std::string>& more);
+  /// Builds the model of `next` and hands it to the real-time thread; tree_ = next on success.
+  CommandReply install_model(const CommandRequest& request, ConfigTree next);
   CommandReply to_realtime(const BenchCommand& command, const std::string& what);
   CommandReply inject_fault(const CommandRequest& request);
   CommandReply clear_fault(const CommandRequest& request);
   CommandReply set_parameter(const CommandRequest& request);
+  CommandReply restart_owned_flight_controller();
   CommandReply set_reference_program(const CommandRequest& request);
 
   ConfigTree tree_;
@@ -117,6 +136,15 @@ class CommandHandler {
   BenchPump& pump_;
   RecordingSettings recording_;
   bool paused_ = false;
+  FlightControllerHost* host_ = nullptr;
+  std::vector<std::string> fc_assignments_;
+  /// SET_PARAMETER "begin" .. "commit": keys applied together (one model change, one check of
+  /// the rules between keys), from the startup configuration.
+  struct Staging {
+    ConfigTree tree;
+    std::vector<std::string> fc_assignments;
+  };
+  std::optional<Staging> staging_;
 };
 
 }  // namespace hilbench::server

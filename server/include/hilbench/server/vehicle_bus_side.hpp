@@ -36,6 +36,17 @@ class VehicleBusSide {
 
   void accept(const can::CanFrame& frame, std::int64_t now_ns) { nodes_.accept(frame, now_ns); }
   void publish_imu(const plant::ImuSample& sample, std::int64_t now_ns);
+  /// RESET: the ESCs forget their last commands (a flight controller stopped while armed, e.g.
+  /// restarted by a bench that owns it, must not release the vehicle from its stand).
+  void forget_esc_commands() {
+    for (int k = 0; k < can::kVehicleEscCount; ++k) nodes_.esc(k).forget_command();
+  }
+  /// The flight controller of the model in use (a model change may switch the true-state AHRS
+  /// and change the controller's rate, which the arm switch's rule counts commands at).
+  void set_flight_controller(bool true_state_feedback, double controller_rate_hz) {
+    true_state_feedback_ = true_state_feedback;
+    controller_rate_hz_ = controller_rate_hz;
+  }
   void publish_mag(const Eigen::Vector3d& field_body_gauss, std::int64_t now_ns);
   void before_controller(double time_s, std::int64_t now_ns, const plant::PlantState& truth,
                          const plant::ActuatorInput& actuators, bool controller_tick);
@@ -64,6 +75,8 @@ class VehicleBusSide {
   void publish_sticks(double time_s, const plant::PlantState& truth, std::int64_t now_ns);
 
   const BenchConfig& config_;
+  bool true_state_feedback_;   ///< publish ahrs.Solution on controller ticks
+  double controller_rate_hz_;  ///< controller.rate_hz of the model in use
   can::VehicleNodes nodes_;
   controller::AltitudeHold pilot_;
   controller::AltitudeHoldState pilot_state_{};

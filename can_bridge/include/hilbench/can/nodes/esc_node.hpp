@@ -68,6 +68,13 @@ class EscNode {
   void poll(std::int64_t now_ns, const EscTelemetry& telemetry);
   /// The command the motor sees now (0..8191), after timeout and gating.
   int command(std::int64_t now_ns);
+  /// Forgets the last RawCommand (the motor stops until the next one): the bench's RESET, after
+  /// which nothing a flight controller commanded before counts.
+  void forget_command() {
+    has_command_ = false;
+    command_ = 0;
+    timed_out_ = false;
+  }
   /// True while the command timeout holds the motor stopped (until the next RawCommand).
   bool timed_out() const { return timed_out_; }
   /// Takes effect at once; a stuck fault holds command(now_ns) as it is now.

@@ -1,7 +1,8 @@
 #pragma once
 // The bench's maintenance node on the bus, as a DroneCAN GUI tool would be: it asks another node
 // to restart (uavcan.protocol.RestartNode, service 5, with the DSDL's magic number) and tells a
-// flight controller to stall one loop (hilbench.debug.InjectOverrun, the fault fc_overrun), and
+// flight controller to stall one loop (hilbench.debug.InjectOverrun, the fault fc_overrun), on a
+// lockstep bench broadcasts the bench time (hilbench.debug.BenchClock, once per physics tick), and
 // takes the RestartNode responses addressed to it. It sends no NodeStatus (a tool that only
 // injects faults needs no presence on the bus) and serves nothing.
 //
@@ -25,6 +26,7 @@ struct MaintenanceCounters {
   std::uint64_t restart_requests = 0;
   std::uint64_t restart_responses = 0;
   std::uint64_t overrun_messages = 0;
+  std::uint64_t clock_messages = 0;
 };
 
 class MaintenanceClient {
@@ -35,6 +37,8 @@ class MaintenanceClient {
   bool request_restart(std::uint8_t destination, std::int64_t now_ns);
   /// hilbench.debug.InjectOverrun {stall_ms} (a broadcast); false if the frame was refused.
   bool send_overrun(std::uint16_t stall_ms, std::int64_t now_ns);
+  /// hilbench.debug.BenchClock {bench_time_usec} (a broadcast); false if the frame was refused.
+  bool send_bench_clock(std::uint64_t bench_time_usec, std::int64_t now_ns);
   /// Feeds one received frame; true with *response filled when it completes a RestartNode
   /// response to this node.
   bool accept(const CanFrame& frame, std::int64_t now_ns, RestartResponse* response);

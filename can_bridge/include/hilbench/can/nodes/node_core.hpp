@@ -30,6 +30,7 @@ namespace hilbench::can {
 namespace priority {
 inline constexpr std::uint8_t kHigh = 8;        ///< RawIMU (AP_Periph)
 inline constexpr std::uint8_t kEscCommand = 7;  ///< RawCommand (ArduPilot: HIGH - 1)
+inline constexpr std::uint8_t kBenchClock = 6;  ///< hilbench.debug.BenchClock, ahead of a tick
 inline constexpr std::uint8_t kLatencyTag = 9;  ///< hilbench.debug.LatencyTag, after RawCommand
 inline constexpr std::uint8_t kMedium = 16;     ///< sensors without a stated priority
 inline constexpr std::uint8_t kLow = 24;        ///< ESC telemetry, peripheral NodeStatus

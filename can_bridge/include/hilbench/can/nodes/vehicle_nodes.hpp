@@ -51,6 +51,7 @@ class VehicleNodes {
   ImuNode& imu() { return imu_; }
   MagnetometerNode& magnetometer() { return magnetometer_; }
   AhrsNode& ahrs() { return ahrs_; }
+  const AhrsNode& ahrs() const { return ahrs_; }
   RcReceiverNode& rc() { return rc_; }
   const EscNode& esc(int k) const { return escs_[static_cast<std::size_t>(k)]; }
   EscNode& esc(int k) { return escs_[static_cast<std::size_t>(k)]; }

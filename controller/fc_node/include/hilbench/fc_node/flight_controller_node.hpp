@@ -110,6 +110,7 @@ struct FlightControllerCounters {
   std::uint64_t restarts_refused = 0;   ///< ... refused (wrong magic number)
   std::uint64_t overruns_injected = 0;  ///< InjectOverrun stalls served
   std::uint64_t status_on_change = 0;   ///< NodeStatus sent at once on a change
+  std::uint64_t bench_clocks = 0;       ///< hilbench.debug.BenchClock frames (lockstep benches)
   std::int64_t max_step_ns = 0;         ///< the longest step() (steady clock), stalls included
 };
 
@@ -133,6 +134,11 @@ class FlightControllerNode {
   bool wants_timer_step(std::int64_t now_ns) const {
     return arming_.descending() && arming_.imu_silent(now_ns);
   }
+
+  /// The latest bench time a lockstep bench broadcast (hilbench.debug.BenchClock) [ns]; 0 until
+  /// one is heard. A lockstep caller passes it as now_ns everywhere (hexa-fc --lockstep), so
+  /// that silence is measured in bench time.
+  std::int64_t bench_clock_ns() const { return bench_clock_ns_; }
 
   bool armed() const { return arming_.armed(); }
   /// The receiver's failsafe flag in the last RCInput.
@@ -174,6 +180,7 @@ class FlightControllerNode {
   void on_node_info(const can::ReceivedTransfer& t);
   void on_restart_request(const can::ReceivedTransfer& t, std::int64_t now_ns);
   void on_inject_overrun(const can::ReceivedTransfer& t);
+  void on_bench_clock(const can::ReceivedTransfer& t);
   /// Everything a power-up starts afresh (RestartNode).
   void restart_control(std::int64_t now_ns);
   /// Hands the current health, mode and failsafe code to NodeStatus, and publishes it at once
@@ -211,7 +218,8 @@ class FlightControllerNode {
     std::uint16_t vendor = 0;
     friend bool operator==(const AnnouncedStatus&, const AnnouncedStatus&) = default;
   };
-  AnnouncedStatus announced_{};        ///< what the last NodeStatus on change said
+  AnnouncedStatus announced_{};  ///< what the last NodeStatus on change said
+  std::int64_t bench_clock_ns_ = 0;
   std::int64_t pending_stall_ns_ = 0;  ///< InjectOverrun: the next step() waits this long
 };
 

@@ -4,20 +4,24 @@
 //
 // One run on one bench, in order:
 //   1. RESET (the vehicle back to its start, faults cleared), DISARM (the arm switch low: the
-//      flight controller arms on its edge), CLEAR_FAULT all, SET_PARAMETER
-//      with no name (the bench's startup configuration), the flight controller restarted
-//      (INJECT_FAULT fc_restart: uavcan.protocol.RestartNode; fc_restart_s to come back),
-//      SET_REFERENCE_PROGRAM level
-//   2. SET_PARAMETER for every leaf of the campaign defaults, the run's set, the sweep's values
-//      and bench.seed (the run's seed), so the bench's model is the run's
-//   3. ARM, then wait for the flight controller to report itself armed and hold for settle_s
-//   4. each step: its disturbances (SET_DISTURBANCE) and perturbations (SET_PERTURBATION), then
+//      flight controller arms on its edge), CLEAR_FAULT all
+//   2. SET_PARAMETER "begin" (staging from the bench's startup configuration), SET_PARAMETER for
+//      every leaf of the campaign defaults, the run's set, the sweep's values and bench.seed (the
+//      run's seed), SET_PARAMETER "commit": the bench's model is the run's, checked as a whole;
+//      controller.* and failsafe.* keys only a bench that owns its flight controller takes
+//      (serve --fc)
+//   3. SET_REFERENCE_PROGRAM level, then the flight controller restarted (INJECT_FAULT
+//      fc_restart: uavcan.protocol.RestartNode, or on a bench with staged flight-controller keys
+//      a new process with them; fc_restart_s to come back)
+//   4. DISARM, ARM, then wait for the flight controller to report itself armed and hold for
+//      settle_s
+//   5. each step: its disturbances (SET_DISTURBANCE) and perturbations (SET_PERTURBATION), then
 //      SET_REFERENCE_PROGRAM with the step's references; that command's ack stamp is the step's
 //      start in bench time. Faults are injected (INJECT_FAULT) at start + at_s and cleared
 //      (CLEAR_FAULT) after their duration: on the wall clock on a real-time bench (it keeps bench
 //      time within its jitter of it), by ADVANCE to the exact bench time on a lockstep bench;
 //      each fault's effective time is its fault_injected event.
-//   5. DISARM, CLEAR_FAULT all; the telemetry is judged step by step (checks.hpp), written to
+//   6. DISARM, CLEAR_FAULT all; the telemetry is judged step by step (checks.hpp), written to
 //      <out>/runs/<run_id>/telemetry.csv, and the run recorded in the results store.
 //
 // Benches: every bench given (or, with none given, every bench heard) takes runs from one queue;
