@@ -111,7 +111,17 @@ runs:
       controller.mode: lqr_rc
       perturbation.effectiveness_delta: {pitch: 0.8, roll: 0.8, yaw: 0.8}
     steps:
-      - {name: track, duration_s: 20, reference: *paper_references, disturbance: *paper_disturbances, checks: *recorded_errors}
+      - name: track
+        duration_s: 20
+        reference: *paper_references
+        disturbance: *paper_disturbances
+        # The claim: a fifth of run b's max |e| (in-process, direct link: 1.5696 / 4.7815 /
+        # 8.7344 deg, docs/paper-reproduction.md).
+        checks:
+          - {check: max_abs_error_deg, axis: pitch, limit: 0.3139, window_s: [5, 20], record_only: true, name: fifth_of_b.pitch}
+          - {check: max_abs_error_deg, axis: roll, limit: 0.9563, window_s: [5, 20], record_only: true, name: fifth_of_b.roll}
+          - {check: max_abs_error_deg, axis: yaw, limit: 1.7469, window_s: [5, 20], record_only: true, name: fifth_of_b.yaw}
+          - {check: saturation_fraction, limit: 0, window_s: [5, 20], record_only: true}
   - name: d_rc_large_delta_minus
     figure: Fig. 8-9
     description: LQR + compensator f_l = 1000, f_s = 200 at 1 kHz, disturbances, delta = -0.8
@@ -119,7 +129,16 @@ runs:
       controller.mode: lqr_rc
       perturbation.effectiveness_delta: {pitch: -0.8, roll: -0.8, yaw: -0.8}
     steps:
-      - {name: track, duration_s: 20, reference: *paper_references, disturbance: *paper_disturbances, checks: *recorded_errors}
+      - name: track
+        duration_s: 20
+        reference: *paper_references
+        disturbance: *paper_disturbances
+        # A fifth of run b's (delta -0.8, in-process: 5.6652 / 10.2933 / 46.0473 deg).
+        checks:
+          - {check: max_abs_error_deg, axis: pitch, limit: 1.1330, window_s: [5, 20], record_only: true, name: fifth_of_b.pitch}
+          - {check: max_abs_error_deg, axis: roll, limit: 2.0587, window_s: [5, 20], record_only: true, name: fifth_of_b.roll}
+          - {check: max_abs_error_deg, axis: yaw, limit: 9.2095, window_s: [5, 20], record_only: true, name: fifth_of_b.yaw}
+          - {check: saturation_fraction, limit: 0, window_s: [5, 20], record_only: true}
 
   - name: e_hover_experiment
     figure: Fig. 10-11

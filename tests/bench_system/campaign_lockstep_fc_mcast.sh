@@ -6,8 +6,9 @@
 #      silence latching hexa-fc's failsafe within 60 ms of bench time (its clock is the bench's
 #      hilbench.debug.BenchClock); the store, JUnit and report complete;
 #   2. hexa-fc was started again for the runs with controller keys (its banner in serve.log);
-#   3. the same campaign on a lockstep bench that does not own its flight controller ends in a
-#      run error (exit 3) that says so, and nothing passes.
+#   3. serve --fc ends on SIGTERM and its hexa-fc with it;
+#   4. the same campaign on a lockstep bench that does not own its flight controller ends in a
+#      run error (exit 3) that says so.
 #   campaign_lockstep_fc_mcast.sh BIN_DIR OUT_DIR DOMAIN BUS [--overlay FILE | --set k=v ...]
 # shellcheck source=tests/bench_system/common.sh
 source "$(dirname "$0")/common.sh"
@@ -31,6 +32,13 @@ starts=$(grep -c "^hexa-fc: node .*lockstep: clock on the bench's BenchClock" "$
 [ "$starts" -ge 4 ] && pass "hexa-fc started $starts times, on the bench's clock" ||
   fail "hexa-fc started $starts times (expected 4 or more, each on the bench's clock)"
 
+# One bench on the bus at a time: the first (and the hexa-fc it owns) go first.
+kill -TERM "$serve_pid" 2>/dev/null || true
+wait_exit "$serve_pid" 10
+[ "$exit_status" -eq 0 ] && pass "serve --fc stopped on SIGTERM (${waited_s} s)" ||
+  fail "serve --fc: exit status $exit_status after SIGTERM (124: still running)"
+pgrep -f "hexa-fc --bus $bus .*dds.domain_id=$domain" >/dev/null &&
+  fail "the owned hexa-fc outlived its bench" || pass "the owned hexa-fc ended with its bench"
 start_bg "$out/plain.serve.log" "$hilbench" serve --bus "$bus" --bench-id "${bench_id}p" \
   "${cfg[@]}" --lockstep --no-record --duration 3600
 status=0

@@ -823,18 +823,18 @@ namespace {
 /// Records what the handler asks of the flight-controller process; restart() fails on demand.
 class RecordingHost final : public FlightControllerHost {
  public:
-  const std::vector<std::string>& running_assignments() const override { return running; }
+  const std::vector<std::string>& running_assignments() const override { return started_with; }
   std::string restart(const std::vector<std::string>& assignments) override {
     restarts.push_back(assignments);
     if (!failure.empty()) return failure;
-    running = assignments;
+    started_with = assignments;
     alive = true;
     return "";
   }
   bool running() override { return alive; }
   std::string describe() const override { return "hexa-fc (pid 42)"; }
 
-  std::vector<std::string> running;
+  std::vector<std::string> started_with;
   std::vector<std::vector<std::string>> restarts;
   std::string failure;
   bool alive = true;
@@ -899,6 +899,7 @@ TEST_F(OwnedFlightControllerTest, FcRestartStartsTheProcessWithTheStagedKeysOnly
   expect_done_now(set("controller.feedback", "true_state"), "staged");
   expect_pending(staging("commit"));
   (void)next_queued();
+  harness_->tick();  // the model adopted
   const CommandReply restarted = fc_restart();
   expect_done_now(restarted, "restarted hexa-fc (pid 42) with controller.mode=lqr");
   ASSERT_EQ(host_.restarts.size(), 1u);
@@ -912,6 +913,7 @@ TEST_F(OwnedFlightControllerTest, FcRestartStartsTheProcessWithTheStagedKeysOnly
   // Back to the startup configuration: the next restart drops the keys.
   expect_pending(send(CommandKindCode::kSetParameter));
   (void)next_queued();
+  harness_->tick();
   expect_done_now(fc_restart(), "the startup configuration");
   ASSERT_EQ(host_.restarts.size(), 2u);
   EXPECT_TRUE(host_.restarts[1].empty());

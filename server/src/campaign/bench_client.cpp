@@ -24,11 +24,6 @@ using Clock = std::chrono::steady_clock;
 std::string str(std::string_view s) { return std::string(s); }
 double seconds(std::uint64_t stamp_ns) { return static_cast<double>(stamp_ns) * 1e-9; }
 
-struct RcPoint {
-  double t_s;
-  std::array<double, 3> reference_deg;
-  double altitude_m;
-};
 struct ControllerPoint {
   double t_s;
   int failsafe;
@@ -56,7 +51,7 @@ struct BenchClient::Impl {
   std::uint32_t next_id = 0;
   struct Capture {
     std::vector<VehiclePoint> vehicle;
-    std::vector<RcPoint> rc;
+    std::vector<ReferencePoint> rc;
     std::vector<ControllerPoint> controller;
     std::vector<EscSample> esc;
     std::vector<LatencySample> latency;
@@ -269,11 +264,12 @@ RunTelemetry BenchClient::capture(const std::string& bench_id) const {
   t.latency = std::move(copy.latency);
   t.events = std::move(copy.events);
   std::vector<VehiclePoint>& vehicle = copy.vehicle;
-  std::vector<RcPoint>& rc = copy.rc;
+  std::vector<ReferencePoint>& rc = copy.rc;
   std::vector<ControllerPoint>& controller = copy.controller;
   // Best-effort samples may arrive out of order: sort each series by stamp, then join every
-  // vehicle_state with the newest rc_reference and controller_state at or before its stamp (the
-  // bench writes all three in the same tick, so they share stamps).
+  // vehicle_state with the pilot's reference at its stamp (reference_at: between the 50 Hz
+  // rc_reference samples) and the newest controller_state at or before it (the bench writes
+  // them in the same tick, so they share stamps).
   auto by_time = [](const auto& a, const auto& b) { return a.t_s < b.t_s; };
   std::stable_sort(vehicle.begin(), vehicle.end(), by_time);
   std::stable_sort(rc.begin(), rc.end(), by_time);
@@ -283,15 +279,14 @@ RunTelemetry BenchClient::capture(const std::string& bench_id) const {
   std::stable_sort(t.events.begin(), t.events.end(), by_time);
   std::size_t r = 0, c = 0;
   for (const VehiclePoint& v : vehicle) {
-    while (r < rc.size() && rc[r].t_s <= v.t_s) ++r;
     while (c < controller.size() && controller[c].t_s <= v.t_s) ++c;
     AttitudeSample s;
     s.t_s = v.t_s;
     s.angle_deg = v.euler_deg;
     s.altitude_m = v.altitude_m;
-    if (r > 0) {
-      s.reference_deg = rc[r - 1].reference_deg;
-      s.altitude_reference_m = rc[r - 1].altitude_m;
+    if (const std::optional<ReferencePoint> ref = reference_at(rc, v.t_s, r)) {
+      s.reference_deg = ref->reference_deg;
+      s.altitude_reference_m = ref->altitude_m;
     } else {
       s.reference_deg = v.euler_deg;  // no reference heard yet: nothing to compare with
       s.altitude_reference_m = v.altitude_m;

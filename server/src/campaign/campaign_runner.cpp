@@ -86,6 +86,9 @@ class RunExecution {
   void wait_until(double base_s, Clock::time_point wall_base, double offset_s);
   /// Lockstep: ADVANCE by seconds of bench time (at least one physics tick's worth).
   void advance(double seconds);
+  /// > 0 from the run's first fault on (faults may last to its end): lockstep advances in slices
+  /// this long.
+  double fault_slice_s_ = 0.0;
 
   const CampaignSpec& campaign_;
   const RunPlan& plan_;
@@ -129,7 +132,17 @@ void RunExecution::advance(double seconds) {
 
 void RunExecution::wait_until(double base_s, Clock::time_point wall_base, double offset_s) {
   if (options_.lockstep) {
-    advance(base_s + offset_s - bench_now_s_);
+    const double target_s = base_s + offset_s;
+    if (fault_slice_s_ <= 0.0) {
+      advance(target_s - bench_now_s_);
+      return;
+    }
+    // After a fault, in slices: a lockstep bench waits for the flight controller only on its
+    // control steps, and with those gone (IMU silence) it would run ahead of it, hearing its
+    // failsafe late in bench time. Held between slices, it lets the flight controller catch up.
+    while (target_s - bench_now_s_ >= 1e-4) {
+      advance(std::min(fault_slice_s_, target_s - bench_now_s_));
+    }
   } else {
     sleep_until(wall_base + wall(offset_s));
   }
@@ -252,6 +265,7 @@ RunResult RunExecution::execute(RunResult r) {
       if (a.inject) {
         must(hilbench::COMMAND_INJECT_FAULT, "INJECT_FAULT " + name, name, a.fault->values,
              a.fault->target);
+        fault_slice_s_ = options_.lockstep_fault_slice_s;
       } else {
         must(hilbench::COMMAND_CLEAR_FAULT, "CLEAR_FAULT " + name, name);
       }

@@ -14,6 +14,27 @@ double tracking_error_deg(const AttitudeSample& s, int axis) {
   return e;
 }
 
+std::optional<ReferencePoint> reference_at(const std::vector<ReferencePoint>& samples, double t_s,
+                                           std::size_t& cursor) {
+  while (cursor < samples.size() && samples[cursor].t_s <= t_s) ++cursor;
+  if (cursor == 0) return std::nullopt;  // none heard yet
+  const ReferencePoint& a = samples[cursor - 1];
+  if (cursor == samples.size() || a.t_s == t_s) return a;
+  const ReferencePoint& b = samples[cursor];
+  const double w = (t_s - a.t_s) / (b.t_s - a.t_s);
+  ReferencePoint r;
+  r.t_s = t_s;
+  for (std::size_t i = 0; i < 3; ++i) {
+    double d = b.reference_deg[i] - a.reference_deg[i];
+    if (i == 2) d = std::remainder(d, 360.0);
+    r.reference_deg[i] = a.reference_deg[i] + w * d;
+  }
+  r.reference_deg[2] = std::remainder(r.reference_deg[2], 360.0);
+  if (r.reference_deg[2] == -180.0) r.reference_deg[2] = 180.0;
+  r.altitude_m = a.altitude_m + w * (b.altitude_m - a.altitude_m);
+  return r;
+}
+
 void write_telemetry_csv(const std::string& path, const RunTelemetry& t) {
   const std::string partial = path + ".partial";
   std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(partial.c_str(), "w"), &std::fclose);

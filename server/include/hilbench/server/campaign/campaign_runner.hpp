@@ -57,7 +57,12 @@ struct RunnerOptions {
   double arm_timeout_s = 10.0;  ///< for the flight controller to report armed
   double settle_s = 2.0;        ///< flight before the first step
   double fc_restart_s = 0.5;    ///< after restarting the flight controller
-  double bench_lost_s = 3.0;    ///< no bench_status this long: the bench is gone
+  /// Lockstep, from a run's first fault to its end: ADVANCE in slices this long, so
+  /// that what the flight controller says (a failsafe) reaches the bench within it, in bench
+  /// time, even while it takes no control steps the bench would wait for (4 ms: one sample of
+  /// vehicle_state at its default 250 Hz).
+  double lockstep_fault_slice_s = 0.004;
+  double bench_lost_s = 3.0;  ///< no bench_status this long: the bench is gone
   double command_timeout_s = 5.0;
   /// An ADVANCE of T s may take command_timeout_s + lockstep_slowdown T of wall time.
   double lockstep_slowdown = 20.0;

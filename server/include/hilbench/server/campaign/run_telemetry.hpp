@@ -3,13 +3,15 @@
 // bench seconds (stamp_ns / 1e9, counted from the bench's last RESET). The checks
 // (checks.hpp) judge a run from this and nothing else.
 #include <array>
+#include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace hilbench::server::campaign {
 
-/// hilbench/vehicle_state joined with the latest hilbench/rc_reference and
-/// hilbench/controller_state at or before it.
+/// hilbench/vehicle_state joined with the pilot's reference at its stamp (reference_at) and the
+/// latest hilbench/controller_state at or before it.
 struct AttitudeSample {
   double t_s = 0.0;
   std::array<double, 3> angle_deg{};      ///< paper order [pitch, roll, yaw]
@@ -50,6 +52,25 @@ struct RunTelemetry {
   std::vector<LatencySample> latency;
   std::vector<EventSample> events;
 };
+
+/// One hilbench/rc_reference sample.
+struct ReferencePoint {
+  double t_s = 0.0;
+  std::array<double, 3> reference_deg{};  ///< paper order [pitch, roll, yaw]
+  double altitude_m = 0.0;
+};
+
+/// The pilot's reference at t_s from its samples (sorted by time): linear between the two
+/// samples around t_s (yaw the shorter way round, then wrapped into (-180, 180]), the last one
+/// after them; nullopt before the first. The bench publishes the reference at the RC rate
+/// (50 Hz) and vehicle_state faster (250 Hz): holding the sample before would count the
+/// reference's own motion since as tracking error (up to 20 ms of it, 0.2 deg on the paper's
+/// 20 deg yaw sine), and much more after a sample lost on the way (best effort). Between the
+/// samples of a smooth reference the line is within r'' dt^2 / 8 of it (5e-4 deg for the
+/// paper's sines); a step is spread over the one RC period it falls in.
+/// `cursor` carries the search from one call to the next (0 to start; times non-decreasing).
+std::optional<ReferencePoint> reference_at(const std::vector<ReferencePoint>& samples, double t_s,
+                                           std::size_t& cursor);
 
 /// The tracking error reference - angle of one axis, yaw wrapped into (-180, 180].
 double tracking_error_deg(const AttitudeSample& s, int axis);
