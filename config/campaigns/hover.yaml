@@ -1,11 +1,11 @@
 # The paper's hover experiment (section 6, Fig. 10-11) on a real-time bench: |e| < 0.1 deg on
 # every axis while hovering level on the Mahony estimator.
 #
-# Start the bench and the flight controller with the experiment's configuration (the flight
-# controller's gains and 50 Hz loop are its own process's, out of the campaign's reach):
-#   hilbench serve --bus mcast:0 --overlay config/overlays/hover-experiment.yaml
-#   hexa-fc --bus mcast:0 --overlay config/overlays/hover-experiment.yaml
+# Start the bench and the flight controller with the experiment's configuration (this file sets
+# no controller keys; paper_bench.yaml's run e does, for a bench that owns hexa-fc):
+#   hilbench serve --bus mcast:0 --overlay config/overlays/hover-experiment.yaml --fc hexa-fc
 #   hilbench campaign run config/campaigns/hover.yaml
+# (or hexa-fc started by hand: hexa-fc --bus mcast:0 --overlay config/overlays/hover-experiment.yaml)
 # The paper could only measure the error its controller sees (its estimator's): the 0.1 deg
 # checks judge that one (source: controller, hexa-fc's AttitudeEstimate on the bus). The true
 # attitude is not within 0.1 deg without velocity aiding (docs/paper-reproduction.md, "The true

@@ -1,5 +1,6 @@
 # The paper's simulation (section 5, Fig. 4-9) and hover experiment (section 6, Fig. 10-11),
-# reproduced on the nonlinear hexarotor plant in lockstep.
+# reproduced on the nonlinear hexarotor plant in lockstep, in-process (`hilbench sim`). The same
+# runs on a bench over DDS, flown by the hexa-fc process: paper_bench.yaml.
 #
 # Conditions (documented choices where the paper is silent):
 # - plant: config/vehicle.yaml, nonlinear 6-DOF, 25 ms motor lag, ESC quantization, rotor

@@ -73,9 +73,20 @@ struct RealtimeBench::LoopPort final : plant::FlightControllerPort {
     plant::ImuSample sample = truth_sample;
     if (!bench.faults_->apply_imu(sample)) return;  // imu_silent
     last_imu = sample;
+    const FaultTransportCounters before = bench.fault_link_->counters();
     bench.side_->publish_imu(sample, to_ns(sample.time_s));
     bench.imu_sent_ns_ = can::monotonic_ns();
-    if (bench.lockstep_) bench.on_imu_lockstep(to_ns(sample.time_s));
+    if (bench.lockstep_) {
+      // A frame of it dropped, corrupted, delayed or refused by a CAN fault: the flight
+      // controller cannot answer this sample now (a delayed one is released at a later tick),
+      // so the bench must not wait for it.
+      const FaultTransportCounters& after = bench.fault_link_->counters();
+      const bool withheld =
+          after.dropped != before.dropped || after.corrupted != before.corrupted ||
+          after.delayed != before.delayed || after.bus_off_refused != before.bus_off_refused ||
+          after.delay_overflow != before.delay_overflow;
+      bench.on_imu_lockstep(to_ns(sample.time_s), !withheld);
+    }
     bench.matcher_.on_imu_sent(to_ns(sample.time_s), can::realtime_ns());
   }
   void on_mag_sample(double time_s, const Eigen::Vector3d& truth_field) override {
@@ -704,11 +715,11 @@ void RealtimeBench::hold() {
   io_.poll();
 }
 
-void RealtimeBench::on_imu_lockstep(std::int64_t sample_ns) {
+void RealtimeBench::on_imu_lockstep(std::int64_t sample_ns, bool reaches_fc) {
   ++imu_emitted_;
   const auto usec = static_cast<std::uint64_t>(sample_ns > 0 ? sample_ns / 1000 : 0);
   imu_ring_[imu_emitted_ % imu_ring_.size()] = {usec, imu_emitted_};
-  if (fc_answering_ && imu_emitted_ % fc_divider_ == fc_phase_) {
+  if (reaches_fc && fc_answering_ && imu_emitted_ % fc_divider_ == fc_phase_) {
     fc_wait_ = true;
     fc_wait_usec_ = usec;
     fc_wait_index_ = imu_emitted_;

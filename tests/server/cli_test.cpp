@@ -486,7 +486,11 @@ TEST_F(CliTest, CampaignRunRefusesARunTheBenchCannotConfigure) {
   const CliResult r =
       run("campaign run '" + kConfigDir + "/campaigns/paper.yaml' --bench-wait 0.1 --out x");
   EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(contains(r.err, "controller.mode")) << r.err;
+  // controller.* keys are for a bench that owns its flight controller (serve --fc); can.link
+  // is no bench's, and a run without steps is hilbench sim's.
+  EXPECT_TRUE(contains(r.err, "sets can.link")) << r.err;
+  EXPECT_FALSE(contains(r.err, "controller.mode")) << r.err;
+  EXPECT_TRUE(contains(r.err, "has no steps")) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "x")) << "nothing may be written before the campaign is valid";
 }
 

@@ -164,7 +164,8 @@ class RealtimeBench {
   /// Lockstep: a LatencyTag of the flight controller answering the sample of imu_usec.
   void on_fc_tag(std::uint64_t imu_usec);
   /// Lockstep: an IMU sample went out (sample_ns its timestamp).
-  void on_imu_lockstep(std::int64_t sample_ns);
+  /// reaches_fc false: a CAN fault withheld a frame of it (no answer to wait for).
+  void on_imu_lockstep(std::int64_t sample_ns, bool reaches_fc);
   /// fc_restart / fc_overrun: the request goes out now; false when the transport refused it.
   bool send_fc_fault(const FaultCommand& fault);
   /// babbling_node and bus_load: this tick's frames.
