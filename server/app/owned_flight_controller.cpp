@@ -70,8 +70,9 @@ std::string OwnedFlightController::start_now(const std::vector<std::string>& ass
 void OwnedFlightController::supervise() {
   std::unique_lock lock(mutex_);
   while (true) {
-    // Every 0.5 s, or at once on a request: notice a process that has exited.
-    changed_.wait_for(lock, std::chrono::milliseconds(500),
+    // Every 50 ms, or at once on a request: notice a process that has exited (before an
+    // fc_restart would take it for alive and send RestartNode to nobody).
+    changed_.wait_for(lock, std::chrono::milliseconds(50),
                       [this] { return quit_ || request_.has_value(); });
     if (quit_) break;
     if (request_) {

@@ -35,6 +35,7 @@ class OwnedFlightController final : public FlightControllerHost {
   const std::vector<std::string>& running_assignments() const override { return running_; }
   std::string restart(const std::vector<std::string>& assignments) override;
   bool running() override;
+  bool takes_config() const override { return takes_config_; }
   std::string describe() const override;
 
  private:

@@ -65,6 +65,11 @@ bool flight_controller_key(const std::string& key) {
   return key.rfind("controller.", 0) == 0 || key.rfind("failsafe.", 0) == 0;
 }
 
+bool flight_controller_reads(const std::string& key) {
+  return flight_controller_key(key) || key.rfind("vehicle.", 0) == 0 ||
+         key.rfind("sensors.", 0) == 0;
+}
+
 CommandReply CommandHandler::restart_owned_flight_controller() {
   const std::string failure = host_->restart(fc_assignments_);
   if (!failure.empty()) {
@@ -163,6 +168,13 @@ CommandReply CommandHandler::set_parameter(const CommandRequest& r) {
                       "controller with a run's configuration, or start the flight controller "
                       "with it");
   }
+  if (for_flight_controller && !host_->takes_config()) {
+    return answer(CommandResultCode::kRefused,
+                  "SET_PARAMETER: '" + r.name + "' configures the flight controller, and " +
+                      host_->describe() +
+                      " is not hexa-fc: it brings its own parameters (a run with this key would "
+                      "fly without it)");
+  }
   if (r.name.find('=') != std::string::npos || (!bench_may_set(r.name) && !for_flight_controller)) {
     return answer(CommandResultCode::kInvalid,
                   "SET_PARAMETER: '" + r.name +
@@ -172,6 +184,9 @@ CommandReply CommandHandler::set_parameter(const CommandRequest& r) {
   }
   const std::string assignment =
       r.name + "=" + (r.text.empty() ? number_text(r.values[0]) : r.text);
+  // What the owned hexa-fc is started with at the next fc_restart.
+  const bool passes_to_fc =
+      host_ != nullptr && host_->takes_config() && flight_controller_reads(r.name);
   if (staging_) {
     // Checked as a value here, against the other keys at "commit" (f_l > f_s, rates that divide).
     try {
@@ -180,11 +195,11 @@ CommandReply CommandHandler::set_parameter(const CommandRequest& r) {
     } catch (const std::exception& e) {
       return answer(CommandResultCode::kInvalid, e.what());
     }
-    if (for_flight_controller) staging_->fc_assignments.push_back(assignment);
+    if (passes_to_fc) staging_->fc_assignments.push_back(assignment);
     return answer(CommandResultCode::kDone, "SET_PARAMETER: staged " + assignment);
   }
   CommandReply reply = change_model(r, assignment, {});
-  if (reply.pending && for_flight_controller) fc_assignments_.push_back(assignment);
+  if (reply.pending && passes_to_fc) fc_assignments_.push_back(assignment);
   return reply;
 }
 
@@ -313,7 +328,10 @@ CommandReply CommandHandler::handle(const CommandRequest& r) {
     case CommandKindCode::kReset: {
       c.kind = BenchCommandKind::kReset;
       CommandReply reply = to_realtime(c, what);
-      if (reply.pending) paused_ = false;  // a reset ends a pause (realtime_bench.cpp)
+      if (reply.pending) {
+        paused_ = false;   // a reset ends a pause (realtime_bench.cpp)
+        staging_.reset();  // and a staging left open (a runner gone between begin and commit)
+      }
       return reply;
     }
     case CommandKindCode::kArm:

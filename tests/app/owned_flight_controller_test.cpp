@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -41,11 +42,20 @@ class OwnedFlightControllerTest : public ::testing::Test {
     fs::permissions(fake_, fs::perms::owner_all);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  std::string argv_lines() const {
-    std::ifstream in(dir_ / "argv.txt");
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
+  /// The stand-in's argument lines once there are `lines` of them (it writes them after its
+  /// start: on a loaded host, later than restart() returns), or what there is after 10 s.
+  std::string argv_lines(std::size_t lines) const {
+    std::string text;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    do {
+      std::ifstream in(dir_ / "argv.txt");
+      std::stringstream s;
+      s << in.rdbuf();
+      text = s.str();
+      if (static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) >= lines) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    } while (std::chrono::steady_clock::now() < until);
+    return text;
   }
   fs::path dir_;
   fs::path fake_;
@@ -60,6 +70,8 @@ TEST_F(OwnedFlightControllerTest, StartsAndRestartsWithTheStagedKeysAfterItsOwnA
   EXPECT_TRUE(contains(fc.describe(), "hexa-fc (pid ")) << fc.describe();
   EXPECT_TRUE(alive(first));
   EXPECT_TRUE(fc.running_assignments().empty());
+  EXPECT_TRUE(fc.takes_config());
+  EXPECT_EQ(argv_lines(1), "--bus mcast:9\n");  // written before it is stopped
 
   const std::vector<std::string> keys = {"controller.mode=lqr", "controller.rate_hz=50"};
   ASSERT_EQ(fc.restart(keys), "");
@@ -68,7 +80,7 @@ TEST_F(OwnedFlightControllerTest, StartsAndRestartsWithTheStagedKeysAfterItsOwnA
   EXPECT_TRUE(alive(second));
   EXPECT_FALSE(alive(first));  // stopped (and reaped) before the new one started
   EXPECT_EQ(fc.running_assignments(), keys);
-  EXPECT_EQ(argv_lines(),
+  EXPECT_EQ(argv_lines(2),
             "--bus mcast:9\n"
             "--bus mcast:9 --set controller.mode=lqr --set controller.rate_hz=50\n");
 }

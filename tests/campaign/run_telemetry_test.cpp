@@ -36,6 +36,19 @@ TEST(ReferenceAt, YawGoesTheShorterWayRound) {
   EXPECT_NEAR(reference_at(s, 0.015, cursor)->reference_deg[2], -179.0, 1e-9);
 }
 
+TEST(ReferenceAt, NoLineAcrossAProgramChange) {
+  // Step k holds 0 until its end at 2.01 s, step k + 1 holds 5 from there; the RC samples at
+  // 2.00 and 2.02 straddle the change.
+  const std::vector<ReferencePoint> s = {{2.00, {0, 0, 0}, 1}, {2.02, {5, 0, 0}, 1}};
+  const std::vector<double> breaks = {2.01};
+  std::size_t cursor = 0;
+  EXPECT_DOUBLE_EQ(reference_at(s, 2.004, cursor, breaks)->reference_deg[0], 0.0);
+  EXPECT_DOUBLE_EQ(reference_at(s, 2.008, cursor, breaks)->reference_deg[0], 0.0);
+  EXPECT_DOUBLE_EQ(reference_at(s, 2.012, cursor, breaks)->reference_deg[0], 5.0);
+  cursor = 0;  // without the break: the line
+  EXPECT_NEAR(reference_at(s, 2.008, cursor)->reference_deg[0], 2.0, 1e-9);
+}
+
 TEST(ReferenceAt, ASineBetweenSamplesAndAcrossALostOneIsFollowedNotHeld) {
   // The paper's yaw reference, 20 deg sin(0.5 t), sampled at 50 Hz with 0.4 s of samples lost:
   // at 250 Hz the line stays within r'' dt^2 / 8 of it, where holding the sample before is

@@ -832,12 +832,14 @@ class RecordingHost final : public FlightControllerHost {
     return "";
   }
   bool running() override { return alive; }
+  bool takes_config() const override { return takes; }
   std::string describe() const override { return "hexa-fc (pid 42)"; }
 
   std::vector<std::string> started_with;
   std::vector<std::vector<std::string>> restarts;
   std::string failure;
   bool alive = true;
+  bool takes = true;  ///< hexa-fc
 };
 
 class OwnedFlightControllerTest : public CommandHandlerTest {
@@ -880,11 +882,21 @@ TEST_F(OwnedFlightControllerTest, KeysSetOneByOneAreCheckedAloneSoStagingChecksT
 }
 
 TEST_F(OwnedFlightControllerTest, ACommitWithABrokenRuleIsInvalidAndAppliesNothing) {
+  // A run's configuration in use ...
+  expect_done_now(staging("begin"), "staging");
+  expect_done_now(set("controller.mode", "lqr"), "staged");
+  expect_done_now(set("perturbation.mass_scale", "1.3"), "staged");
+  expect_pending(staging("commit"));
+  (void)next_queued();
+  harness_->tick();
+  // ... then a staging that breaks a rule: the commit applies none of it.
   expect_done_now(staging("begin"), "staging");
   expect_done_now(set("controller.compensator.roll.f_l_rad_s", "5"), "staged");
+  expect_done_now(set("perturbation.mass_scale", "0.7"), "staged");
   expect_invalid(staging("commit"), {"controller.compensator.roll.f_l_rad_s", "f_s_rad_s"});
   EXPECT_TRUE(queue_empty());
-  EXPECT_TRUE(handler_->staged_fc_assignments().empty());
+  EXPECT_EQ(handler_->staged_fc_assignments(), (std::vector<std::string>{"controller.mode=lqr"}));
+  EXPECT_EQ(handler_->tree().find("perturbation.mass_scale")->value.Scalar(), "1.3");
   // The staging is over: another commit has nothing to apply.
   const CommandReply again = staging("commit");
   EXPECT_EQ(again.result, CommandResultCode::kRefused) << again.message;
@@ -917,6 +929,37 @@ TEST_F(OwnedFlightControllerTest, FcRestartStartsTheProcessWithTheStagedKeysOnly
   expect_done_now(fc_restart(), "the startup configuration");
   ASSERT_EQ(host_.restarts.size(), 2u);
   EXPECT_TRUE(host_.restarts[1].empty());
+}
+
+TEST_F(OwnedFlightControllerTest, TheModelKeysHexaFcReadsGoToItButNotThePlantsDeviation) {
+  expect_done_now(staging("begin"), "staging");
+  expect_done_now(set("sensors.imu.rate_hz", "500"), "staged");  // it counts samples at it
+  expect_done_now(set("bench.seed", "7"), "staged");
+  expect_done_now(set("perturbation.mass_scale", "1.2"), "staged");
+  expect_done_now(set("controller.rate_hz", "250"), "staged");
+  expect_pending(staging("commit"));
+  EXPECT_EQ(handler_->staged_fc_assignments(),
+            (std::vector<std::string>{"sensors.imu.rate_hz=500", "controller.rate_hz=250"}));
+}
+
+TEST_F(OwnedFlightControllerTest, AnotherProgramThanHexaFcTakesNoFlightControllerKeys) {
+  host_.takes = false;
+  const CommandReply r = set("controller.mode", "lqr");
+  EXPECT_EQ(r.result, CommandResultCode::kRefused) << r.message;
+  EXPECT_TRUE(contains(r.message, "is not hexa-fc")) << r.message;
+  expect_pending(set("vehicle.mass_kg", "2.1"));  // the bench's model: its own
+  EXPECT_TRUE(handler_->staged_fc_assignments().empty());
+}
+
+TEST_F(OwnedFlightControllerTest, AResetEndsAStagingLeftOpen) {
+  expect_done_now(staging("begin"), "staging");
+  expect_done_now(set("perturbation.mass_scale", "1.2"), "staged");
+  expect_pending(send(CommandKindCode::kReset));  // a runner gone between begin and commit
+  (void)next_queued();
+  expect_pending(set("perturbation.mass_scale", "1.1"));  // applied, not staged
+  EXPECT_EQ(next_queued().kind, BenchCommandKind::kSetModel);
+  const CommandReply commit = staging("commit");
+  EXPECT_EQ(commit.result, CommandResultCode::kRefused) << commit.message;
 }
 
 TEST_F(OwnedFlightControllerTest, AnExitedProcessIsStartedAgainAndAFailedStartIsRefused) {

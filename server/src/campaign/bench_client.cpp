@@ -252,7 +252,8 @@ void BenchClient::stop_capture(const std::string& bench_id) {
   impl_->captures.erase(bench_id);
 }
 
-RunTelemetry BenchClient::capture(const std::string& bench_id) const {
+RunTelemetry BenchClient::capture(const std::string& bench_id,
+                                  const std::vector<double>& reference_breaks_s) const {
   Impl::Capture copy;
   {
     std::lock_guard lock(impl_->mutex);
@@ -284,7 +285,7 @@ RunTelemetry BenchClient::capture(const std::string& bench_id) const {
     s.t_s = v.t_s;
     s.angle_deg = v.euler_deg;
     s.altitude_m = v.altitude_m;
-    if (const std::optional<ReferencePoint> ref = reference_at(rc, v.t_s, r)) {
+    if (const std::optional<ReferencePoint> ref = reference_at(rc, v.t_s, r, reference_breaks_s)) {
       s.reference_deg = ref->reference_deg;
       s.altitude_reference_m = ref->altitude_m;
     } else {

@@ -285,7 +285,11 @@ RunResult RunExecution::execute(RunResult r) {
   // so the run is not judged on it but goes back to the queue.
   must(hilbench::COMMAND_CLEAR_FAULT, "CLEAR_FAULT all (after the run)", "all");
   must(hilbench::COMMAND_DISARM, "DISARM (after the run)");
-  const RunTelemetry telemetry = client_.capture(bench_);
+  // The steps' starts: the reference program changed there (no interpolation across them).
+  std::vector<double> breaks_s;
+  for (const StepTiming& st : timings) breaks_s.push_back(st.start_s);
+  std::sort(breaks_s.begin(), breaks_s.end());
+  const RunTelemetry telemetry = client_.capture(bench_, breaks_s);
   client_.stop_capture(bench_);
 
   bool all = true;

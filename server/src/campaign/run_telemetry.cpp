@@ -1,5 +1,6 @@
 #include "hilbench/server/campaign/run_telemetry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -15,12 +16,16 @@ double tracking_error_deg(const AttitudeSample& s, int axis) {
 }
 
 std::optional<ReferencePoint> reference_at(const std::vector<ReferencePoint>& samples, double t_s,
-                                           std::size_t& cursor) {
+                                           std::size_t& cursor,
+                                           const std::vector<double>& breaks_s) {
   while (cursor < samples.size() && samples[cursor].t_s <= t_s) ++cursor;
   if (cursor == 0) return std::nullopt;  // none heard yet
   const ReferencePoint& a = samples[cursor - 1];
   if (cursor == samples.size() || a.t_s == t_s) return a;
   const ReferencePoint& b = samples[cursor];
+  // A program change between the two samples: no line across it.
+  const auto brk = std::upper_bound(breaks_s.begin(), breaks_s.end(), a.t_s);
+  if (brk != breaks_s.end() && *brk <= b.t_s) return t_s < *brk ? a : b;
   const double w = (t_s - a.t_s) / (b.t_s - a.t_s);
   ReferencePoint r;
   r.t_s = t_s;

@@ -1,6 +1,8 @@
 // The flight controller against a lockstep bench: its clock is the bench's
 // (hilbench.debug.BenchClock, once per physics tick), so its IMU-silence failsafe counts bench
-// time and a bench held between advances, however long on the wall clock, is no silence.
+// time. That hexa-fc --lockstep gives the node that clock (and so a bench held between advances
+// is no silence) is its main's: bench.system.campaign_lockstep_fc_mcast holds the bench between
+// every ADVANCE of an armed run.
 #include <gtest/gtest.h>
 
 #include "bus_probe.hpp"
@@ -46,7 +48,7 @@ class LockstepClockTest : public testing::FcNodeTest {
     send_rc(kArmedSticks, 0);
     for (std::int64_t t = kMs; t <= to_ns; t += kMs) tick(t);
   }
-  std::int64_t wall_ns_ = 5'000'000'000'000;  // the host's monotonic clock: far from bench time
+  std::int64_t wall_ns_ = 5'000'000'000'000;  // frames' arrival stamps: far from bench time
   std::uint8_t clock_tid_ = 0;
 };
 
@@ -70,21 +72,6 @@ TEST_F(LockstepClockTest, ImuSilenceIsAFailsafeAfter50MsOfBenchTime) {
   tick(151 * kMs, /*imu=*/false);
   EXPECT_EQ(fc_->failsafe(), FailsafeReason::kImuSilent);
   EXPECT_FALSE(fc_->armed());
-}
-
-TEST_F(LockstepClockTest, ABenchHeldBetweenAdvancesIsNoSilence) {
-  arm_and_fly_to(100 * kMs);
-  ASSERT_TRUE(fc_->armed());
-  // The bench held at 100 ms while the wall clock runs 10 s: the node's timer keeps polling at
-  // the clock it has, which does not move.
-  for (int i = 0; i < 1000; ++i) {
-    wall_ns_ += 10 * kMs;
-    fc_->poll(fc_->bench_clock_ns());
-  }
-  EXPECT_EQ(fc_->failsafe(), FailsafeReason::kNone);
-  for (std::int64_t t = 101 * kMs; t <= 300 * kMs; t += kMs) tick(t);  // advanced again
-  EXPECT_EQ(fc_->failsafe(), FailsafeReason::kNone);
-  EXPECT_TRUE(fc_->armed());
 }
 
 }  // namespace

@@ -31,8 +31,9 @@ class BenchServer {
   void add_observer(BenchObserver* observer) { pump_.add_observer(observer); }
   /// Thread-safe (serialised): any front end may call it.
   CommandReply command(const CommandRequest& request);
-  /// See CommandHandler::set_flight_controller_host; call before run().
+  /// See CommandHandler::set_flight_controller_host; commands may already arrive (DDS).
   void set_flight_controller_host(FlightControllerHost* host) {
+    std::lock_guard lock(command_mutex_);
     handler_.set_flight_controller_host(host);
   }
   /// A fresh command ID for front ends that have none of their own.

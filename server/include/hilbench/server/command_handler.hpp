@@ -109,10 +109,12 @@ class CommandHandler {
   /// The configuration the bench's model is built from now.
   const ConfigTree& tree() const { return tree_; }
   /// The flight-controller process this bench owns (nullptr: none, the default). With one,
-  /// SET_PARAMETER also takes flight_controller_key()s: they are staged (and the bench's own
-  /// side, e.g. the true-state AHRS of controller.feedback, adopts them at once), and
+  /// SET_PARAMETER also takes flight_controller_key()s (a program other than hexa-fc: REFUSED):
+  /// they and the run's other keys hexa-fc reads (flight_controller_reads) are staged for it (the
+  /// bench's own side, e.g. the true-state AHRS of controller.feedback, adopts them at once), and
   /// INJECT_FAULT fc_restart restarts the process with them when they differ from what it runs
-  /// with (otherwise it is the RestartNode request as on any bench). Not owned.
+  /// with (otherwise it is the RestartNode request as on any bench). RESET ends a staging left
+  /// open. Not owned.
   void set_flight_controller_host(FlightControllerHost* host) { host_ = host; }
   /// The flight controller's assignments staged since the startup configuration.
   const std::vector<std::string>& staged_fc_assignments() const { return fc_assignments_; }

@@ -74,8 +74,10 @@ class BenchClient {
   /// Stops collecting bench_id's telemetry and frees it.
   void stop_capture(const std::string& bench_id);
   /// The telemetry of bench_id collected since start_capture, joined by bench time
-  /// (run_telemetry.hpp); capture goes on.
-  RunTelemetry capture(const std::string& bench_id) const;
+  /// (run_telemetry.hpp; reference_breaks_s: the bench times the reference program changed, see
+  /// reference_at); capture goes on.
+  RunTelemetry capture(const std::string& bench_id,
+                       const std::vector<double>& reference_breaks_s = {}) const;
   /// Bench time of the first event of bench_id with this code (and, when not empty, a message
   /// starting with message_prefix) at or after from_s; nullopt if none.
   std::optional<double> event_time(const std::string& bench_id, const std::string& code,

@@ -69,8 +69,12 @@ struct ReferencePoint {
 /// samples of a smooth reference the line is within r'' dt^2 / 8 of it (5e-4 deg for the
 /// paper's sines); a step is spread over the one RC period it falls in.
 /// `cursor` carries the search from one call to the next (0 to start; times non-decreasing).
+/// `breaks_s` (sorted): times where the reference program changed (the runner's step starts),
+/// across which nothing is interpolated: before a break the sample before holds, from it the
+/// sample after.
 std::optional<ReferencePoint> reference_at(const std::vector<ReferencePoint>& samples, double t_s,
-                                           std::size_t& cursor);
+                                           std::size_t& cursor,
+                                           const std::vector<double>& breaks_s = {});
 
 /// The tracking error reference - angle of one axis, yaw wrapped into (-180, 180].
 double tracking_error_deg(const AttitudeSample& s, int axis);
