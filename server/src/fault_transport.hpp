@@ -26,6 +26,11 @@ struct FaultTransportCounters {
   std::uint64_t corrupted = 0;
   std::uint64_t bus_off_refused = 0;  ///< sends refused and receptions lost while bus-off
   std::uint64_t delay_overflow = 0;   ///< frames lost because the delay ring was full
+
+  /// Frames that did not reach the bus when sent (dropped, corrupted, delayed or refused).
+  std::uint64_t withheld() const {
+    return dropped + corrupted + delayed + bus_off_refused + delay_overflow;
+  }
 };
 
 class FaultTransport final : public can::Transport {

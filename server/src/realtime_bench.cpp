@@ -73,18 +73,14 @@ struct RealtimeBench::LoopPort final : plant::FlightControllerPort {
     plant::ImuSample sample = truth_sample;
     if (!bench.faults_->apply_imu(sample)) return;  // imu_silent
     last_imu = sample;
-    const FaultTransportCounters before = bench.fault_link_->counters();
+    const std::uint64_t withheld_before = bench.fault_link_->counters().withheld();
     bench.side_->publish_imu(sample, to_ns(sample.time_s));
     bench.imu_sent_ns_ = can::monotonic_ns();
     if (bench.lockstep_) {
       // A frame of it dropped, corrupted, delayed or refused by a CAN fault: the flight
       // controller cannot answer this sample now (a delayed one is released at a later tick),
       // so the bench must not wait for it.
-      const FaultTransportCounters& after = bench.fault_link_->counters();
-      const bool withheld =
-          after.dropped != before.dropped || after.corrupted != before.corrupted ||
-          after.delayed != before.delayed || after.bus_off_refused != before.bus_off_refused ||
-          after.delay_overflow != before.delay_overflow;
+      const bool withheld = bench.fault_link_->counters().withheld() != withheld_before;
       bench.on_imu_lockstep(to_ns(sample.time_s), !withheld);
     }
     bench.matcher_.on_imu_sent(to_ns(sample.time_s), can::realtime_ns());
