@@ -59,6 +59,13 @@ BenchSession::~BenchSession() {
   if (transport) transport->close();
 }
 
+std::vector<std::string> hexa_fc_config_arguments(const CommonOptions& common) {
+  std::vector<std::string> args = {"--config-dir", common.config_dir};
+  for (const std::string& f : common.overlays) args.insert(args.end(), {"--overlay", f});
+  for (const std::string& s : common.assignments) args.insert(args.end(), {"--set", s});
+  return args;
+}
+
 void print_scheduling(const char* who, const plant::SchedulingOutcome& outcome) {
   std::fprintf(stderr, "%s: real-time thread: %s\n", who, outcome.summary().c_str());
   for (const std::string& w : outcome.warnings)

@@ -4,6 +4,7 @@
 #include <boost/asio/io_context.hpp>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "hilbench/can/transport.hpp"
@@ -33,6 +34,10 @@ struct BenchSession {
   std::unique_ptr<DdsBenchBridge> dds;
   std::string profiles_path;
 };
+
+/// What hexa-fc is given to read the bench's own configuration (its firmware parameters): the
+/// command line's --config-dir, each --overlay and each --set.
+std::vector<std::string> hexa_fc_config_arguments(const CommonOptions& common);
 
 /// Prints the scheduling outcome: one line, and each warning on its own line.
 void print_scheduling(const char* who, const plant::SchedulingOutcome& outcome);

@@ -161,9 +161,8 @@ int run_run_command(const CommonOptions& common_in, const RunOptions& options) {
     // controller gets only the bus and brings its own parameters.
     std::vector<std::string> argv = {options.fc_program, "--bus", bus.bus};
     if (options.fc_program == HILBENCH_FC_EXECUTABLE) {
-      argv.insert(argv.end(), {"--config-dir", common.config_dir});
-      for (const std::string& f : common.overlays) argv.insert(argv.end(), {"--overlay", f});
-      for (const std::string& s : common.assignments) argv.insert(argv.end(), {"--set", s});
+      const std::vector<std::string> config = hexa_fc_config_arguments(common);
+      argv.insert(argv.end(), config.begin(), config.end());
     }
     const std::string fc_log = folder.empty() ? "" : folder + "/flight-controller.log";
     fc = std::make_unique<ChildProcess>(argv, fc_log);

@@ -57,9 +57,8 @@ int run_serve_command(const CommonOptions& common_options, const ServeOptions& o
     std::vector<std::string> argv = {program, "--bus", options.bus};
     const bool hexa_fc = std::filesystem::path(program).filename() == "hexa-fc";
     if (hexa_fc) {
-      argv.insert(argv.end(), {"--config-dir", common.config_dir});
-      for (const std::string& f : common.overlays) argv.insert(argv.end(), {"--overlay", f});
-      for (const std::string& s : common.assignments) argv.insert(argv.end(), {"--set", s});
+      const std::vector<std::string> config = hexa_fc_config_arguments(common);
+      argv.insert(argv.end(), config.begin(), config.end());
     }
     fc = std::make_unique<OwnedFlightController>(argv, hexa_fc);
     const std::string failure = fc->restart({});

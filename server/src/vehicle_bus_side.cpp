@@ -1,5 +1,6 @@
 #include "hilbench/server/vehicle_bus_side.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -67,6 +68,11 @@ fc_node::FlightControllerNodeConfig flight_controller_node_config(const BenchCon
   f.nominal_imu_period_s = 1.0 / config.imu.rate_hz;
   f.failsafe = config.failsafe;
   return f;
+}
+
+std::uint64_t flight_controller_imu_divider(const BenchConfig& config) {
+  return static_cast<std::uint64_t>(
+      std::max(1L, std::lround(config.imu.rate_hz / config.attitude.rate_hz)));
 }
 
 plant::PowerParams power_params(const BenchConfig& config) {

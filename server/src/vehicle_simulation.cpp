@@ -1,9 +1,9 @@
 #include "vehicle_simulation.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include "hilbench/controller/euler.hpp"
+#include "hilbench/server/vehicle_bus_side.hpp"
 #include "run_recorder.hpp"
 
 namespace hilbench::server {
@@ -18,8 +18,7 @@ VehicleSimulation::VehicleSimulation(const BenchConfig& config)
       true_state_feedback(config.feedback == FeedbackMode::kTrueState),
       controller_rate_hz(config.attitude.rate_hz),
       controller_divider(tick_divider(config.physics_rate_hz, config.attitude.rate_hz)),
-      fc_divider(static_cast<std::uint64_t>(
-          std::max(1L, std::lround(config.imu.rate_hz / config.attitude.rate_hz)))) {}
+      fc_divider(flight_controller_imu_divider(config)) {}
 
 plant::LockstepState VehicleSimulation::initial_state(const BenchConfig& config) const {
   plant::PlantState start;

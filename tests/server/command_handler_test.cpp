@@ -855,6 +855,14 @@ class OwnedFlightControllerTest : public CommandHandlerTest {
     return send(CommandKindCode::kSetParameter, {}, "", word);
   }
   CommandReply fc_restart() { return send(CommandKindCode::kInjectFault, {}, "fc_restart"); }
+  /// A run's keys staged and committed, and the model adopted by a tick.
+  void apply_run(const std::vector<std::pair<std::string, std::string>>& keys) {
+    expect_done_now(staging("begin"), "staging");
+    for (const auto& [key, value] : keys) expect_done_now(set(key, value), "staged");
+    expect_pending(staging("commit"));
+    EXPECT_EQ(next_queued().kind, BenchCommandKind::kSetModel);
+    harness_->tick();
+  }
   void expect_done_now(const CommandReply& r, const std::string& part) {
     EXPECT_FALSE(r.pending) << r.message;
     EXPECT_EQ(r.result, CommandResultCode::kDone) << r.message;
@@ -882,13 +890,7 @@ TEST_F(OwnedFlightControllerTest, KeysSetOneByOneAreCheckedAloneSoStagingChecksT
 }
 
 TEST_F(OwnedFlightControllerTest, ACommitWithABrokenRuleIsInvalidAndAppliesNothing) {
-  // A run's configuration in use ...
-  expect_done_now(staging("begin"), "staging");
-  expect_done_now(set("controller.mode", "lqr"), "staged");
-  expect_done_now(set("perturbation.mass_scale", "1.3"), "staged");
-  expect_pending(staging("commit"));
-  (void)next_queued();
-  harness_->tick();
+  apply_run({{"controller.mode", "lqr"}, {"perturbation.mass_scale", "1.3"}});  // in use ...
   // ... then a staging that breaks a rule: the commit applies none of it.
   expect_done_now(staging("begin"), "staging");
   expect_done_now(set("controller.compensator.roll.f_l_rad_s", "5"), "staged");
@@ -906,12 +908,7 @@ TEST_F(OwnedFlightControllerTest, ACommitWithABrokenRuleIsInvalidAndAppliesNothi
 }
 
 TEST_F(OwnedFlightControllerTest, FcRestartStartsTheProcessWithTheStagedKeysOnlyWhenTheyChanged) {
-  expect_done_now(staging("begin"), "staging");
-  expect_done_now(set("controller.mode", "lqr"), "staged");
-  expect_done_now(set("controller.feedback", "true_state"), "staged");
-  expect_pending(staging("commit"));
-  (void)next_queued();
-  harness_->tick();  // the model adopted
+  apply_run({{"controller.mode", "lqr"}, {"controller.feedback", "true_state"}});
   const CommandReply restarted = fc_restart();
   expect_done_now(restarted, "restarted hexa-fc (pid 42) with controller.mode=lqr");
   ASSERT_EQ(host_.restarts.size(), 1u);

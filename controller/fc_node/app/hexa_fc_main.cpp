@@ -87,8 +87,7 @@ int main(int argc, char** argv) {
     fc_node::FlightControllerNode fc(node_config, stack, *transport, config.can.fd);
     const std::vector<can::CanFilter> filters = fc.acceptance_filters();
     transport->set_filters(filters);  // in the kernel on SocketCAN
-    const auto divider = static_cast<std::uint64_t>(
-        std::max(1L, std::lround(config.imu.rate_hz / config.attitude.rate_hz)));
+    const std::uint64_t divider = server::flight_controller_imu_divider(config);
     // The node's clock: the steady clock, or on a lockstep bench the bench's time
     // (hilbench.debug.BenchClock), which stands still while the bench is held between advances.
     const bool lockstep = config.realtime.lockstep;

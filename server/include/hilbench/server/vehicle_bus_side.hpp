@@ -27,6 +27,9 @@ namespace hilbench::server {
 /// The node configuration the bench config implies (IDs, rates, ESC behaviour).
 can::VehicleNodesConfig vehicle_nodes_config(const BenchConfig& config);
 fc_node::FlightControllerNodeConfig flight_controller_node_config(const BenchConfig& config);
+/// hexa-fc's loop rule: one control step per round(sensors.imu.rate_hz / controller.rate_hz)
+/// IMU samples received, at least 1 (hexa_fc_main.cpp steps on it; a lockstep bench waits on it).
+std::uint64_t flight_controller_imu_divider(const BenchConfig& config);
 plant::PowerParams power_params(const BenchConfig& config);
 
 class VehicleBusSide {
