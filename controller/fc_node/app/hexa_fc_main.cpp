@@ -5,9 +5,10 @@
 // MagneticFieldStrength2, RCInput; ahrs.Solution in true-state runs) and commands it only with
 // RawCommand. The control loop runs on IMU samples, like firmware triggered by its IMU's
 // data-ready line: one step per (IMU rate / controller rate) samples. A timer at the controller
-// rate runs the node's time-based checks (IMU and RC silence: failsafe) and, while the failsafe
-// descends with the IMU silent (no sample to trigger a step), the steps themselves; arming and
-// failsafe changes are logged on stderr from that timer.
+// rate runs the node's time-based checks (IMU and RC silence: failsafe; a silence deadline
+// between two ticks gets a wake-up of its own, so a timeout is acted on when it ends) and, while
+// the failsafe descends with the IMU silent (no sample to trigger a step), the steps themselves;
+// arming and failsafe changes are logged on stderr from that timer.
 //
 // Against a lockstep bench (--lockstep, or realtime.lockstep in its configuration) its clock is
 // the bench's time (hilbench.debug.BenchClock, once per physics tick): its failsafe timeouts
@@ -120,6 +121,27 @@ int main(int argc, char** argv) {
     std::uint64_t timer_steps = 0;
     boost::asio::steady_timer control_timer(io);
     Clock::time_point next_tick = Clock::now();
+    // A silence deadline (IMU or RC timeout) that falls before the next tick gets a wake-up of
+    // its own: at a 50 Hz loop the periodic check alone latched a 50 ms IMU-silence failsafe up
+    // to 20 ms late (measured 60-61 ms after the fault on a loaded host). Not in lockstep: there
+    // every physics tick's BenchClock frame polls, and the deadline is in bench time.
+    boost::asio::steady_timer silence_timer(io);
+    std::function<void()> wake_at_silence_deadline = [&] {
+      if (lockstep) return;
+      const std::int64_t now = clock_ns();
+      const std::int64_t due = fc.next_check_ns(now);
+      if (due == fc_node::ArmingSupervisor::kNoCheckDue) return;
+      const Clock::time_point due_at = Clock::now() + std::chrono::nanoseconds(due - now);
+      if (due_at >= next_tick) return;  // the tick checks it
+      silence_timer.expires_at(due_at);
+      silence_timer.async_wait([&](const boost::system::error_code& ec) {
+        if (ec) return;
+        const std::int64_t at = clock_ns();
+        fc.poll(at);
+        state_log.update(fc, at);
+        wake_at_silence_deadline();  // a sample came meanwhile: its deadline may be due too
+      });
+    };
     std::function<void()> tick = [&] {
       const std::int64_t now = clock_ns();
       fc.poll(now);
@@ -134,6 +156,7 @@ int main(int argc, char** argv) {
       control_timer.async_wait([&](const boost::system::error_code& ec) {
         if (!ec) tick();
       });
+      wake_at_silence_deadline();
     };
     tick();
     boost::asio::steady_timer end(io);

@@ -57,6 +57,18 @@ void ArmingSupervisor::check(std::int64_t now_ns) {
   if (armed_ && rc_lost(now_ns)) enter(FailsafeReason::kRcLost, config_.rc_reaction);
 }
 
+std::int64_t ArmingSupervisor::next_check_ns(std::int64_t now_ns) const {
+  if (!armed_) return kNoCheckDue;
+  std::int64_t next = kNoCheckDue;
+  const auto consider = [&](bool seen, std::int64_t last_ns, std::int64_t timeout_ns) {
+    const std::int64_t due = last_ns + timeout_ns + 1;  // exactly the timeout is not yet silence
+    if (seen && due > now_ns && due < next) next = due;
+  };
+  consider(has_imu_, last_imu_ns_, imu_timeout_ns_);
+  consider(has_rc_, last_rc_ns_, rc_timeout_ns_);
+  return next;
+}
+
 void ArmingSupervisor::restart() {
   ArmingCounters kept = counters_;
   if (armed_) ++kept.disarmings;

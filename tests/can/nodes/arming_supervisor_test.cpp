@@ -187,5 +187,29 @@ TEST_F(ArmingSupervisorTest, DisarmedNothingEntersAFailsafe) {
   EXPECT_TRUE(s.rc_lost(10'500 * kMs + 1));
 }
 
+TEST_F(ArmingSupervisorTest, NextCheckIsTheFirstSilenceDeadlineStillAhead) {
+  FailsafeConfig c;  // IMU 50 ms (motors off), RC 0.5 s (descend)
+  c.imu_reaction = FailsafeReaction::kLevelAndDescend;
+  ArmingSupervisor disarmed{c};
+  EXPECT_EQ(disarmed.next_check_ns(0), ArmingSupervisor::kNoCheckDue);
+  ArmingSupervisor s = armed(c);  // IMU and RC last seen at 0
+  // The IMU's deadline comes first; checking then (and not 1 ns earlier) latches it.
+  EXPECT_EQ(s.next_check_ns(10 * kMs), 50 * kMs + 1);
+  s.check(50 * kMs);
+  EXPECT_FALSE(s.in_failsafe());
+  s.check(s.next_check_ns(10 * kMs));
+  EXPECT_EQ(s.failsafe(), FailsafeReason::kImuSilent);
+  // That deadline has passed: the RC's is next; a new IMU sample moves its own ahead again.
+  EXPECT_EQ(s.next_check_ns(60 * kMs), 500 * kMs + 1);
+  s.on_imu_sample(470 * kMs);
+  EXPECT_EQ(s.next_check_ns(480 * kMs), 500 * kMs + 1);
+  EXPECT_EQ(s.next_check_ns(501 * kMs), 520 * kMs + 1);
+  // Nothing ahead once both have passed; nothing while disarmed.
+  EXPECT_EQ(s.next_check_ns(600 * kMs), ArmingSupervisor::kNoCheckDue);
+  s.on_arm_switch(600 * kMs, kLow);
+  s.on_rc_frame(600 * kMs, false);
+  EXPECT_EQ(s.next_check_ns(600 * kMs), ArmingSupervisor::kNoCheckDue);
+}
+
 }  // namespace
 }  // namespace hilbench::fc_node

@@ -47,6 +47,13 @@ class ArmingSupervisor {
   void on_arm_switch(std::int64_t now_ns, std::uint16_t pwm_us);
   /// The time-based triggers (IMU and RC silence).
   void check(std::int64_t now_ns);
+  /// The earliest time after now_ns at which check() would latch a silence trigger that has not
+  /// fired yet (last IMU sample + imu_timeout + 1 ns, last RCInput + rc_timeout + 1 ns);
+  /// kNoCheckDue while disarmed or when no such time lies ahead. A caller that sleeps between
+  /// periodic checks wakes then as well, so that silence is acted on when it begins rather than
+  /// at the next period. O(1).
+  std::int64_t next_check_ns(std::int64_t now_ns) const;
+  static constexpr std::int64_t kNoCheckDue = INT64_MAX;
   /// As after power-up (a RestartNode): disarmed, no failsafe latched, no switch position, IMU
   /// or RC frame seen yet, so arming takes a fresh low-then-high edge. The counters are kept
   /// (they describe the process, not the control state).

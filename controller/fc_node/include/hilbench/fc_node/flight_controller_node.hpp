@@ -129,6 +129,10 @@ class FlightControllerNode {
   /// SafetyState when due; node discovery. Call it often (every frame, and on a timer at the
   /// controller rate, so that silence is noticed while nothing arrives).
   void poll(std::int64_t now_ns);
+  /// When poll() would next latch a silence failsafe (ArmingSupervisor::next_check_ns;
+  /// ArmingSupervisor::kNoCheckDue: none due): a caller whose timer runs slower than the
+  /// silence timeouts also wakes then.
+  std::int64_t next_check_ns(std::int64_t now_ns) const { return arming_.next_check_ns(now_ns); }
   /// True while the controller must step on the caller's timer: descending in failsafe while no
   /// IMU sample arrives to trigger the steps.
   bool wants_timer_step(std::int64_t now_ns) const {
