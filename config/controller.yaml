@@ -24,6 +24,9 @@ controller:
     accel_weight: 1.0
     mag_weight: 0.1
     accel_gate_fraction: 0.15
+    drag_velocity_gain_1_s: 0.0   # drag-aided tilt (mahony_estimator.hpp); 0: quasi-static
+    drag_tilt_weight: 0.3         # its k_d (the quasi-static term's accel_weight)
+    mean_rate_over_period: false  # controller's rate: mean over its period, not the last sample
   altitude_hold:               # thrust channel, so that hover is meaningful
     proportional_gain_1_s2: 4.0
     derivative_gain_1_s: 4.0

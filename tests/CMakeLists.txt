@@ -57,6 +57,14 @@ add_test(NAME paper.claim.hover_true COMMAND paper_tests --gtest_filter=HoverExp
 add_test(NAME paper.hover_true_guard COMMAND paper_tests --gtest_filter=HoverExperiment.TrueErrorStaysBelowHalfADegree)
 set_tests_properties(paper.claim.hover_estimated paper.claim.hover_true paper.hover_true_guard
                      PROPERTIES FIXTURES_REQUIRED paper_campaign LABELS paper)
+# The same claim over 300 s hovers, every full 20 s window after 30 s, seeds 1-3 (about 1 s each):
+# before drag aiding and the period-mean rate 8 of 39 windows failed (docs/paper-reproduction.md).
+add_test(NAME paper.claim.hover_estimated_windows
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper/hover_windows.py
+                 --hilbench $<TARGET_FILE:hilbench>
+                 --campaign ${PROJECT_SOURCE_DIR}/config/campaigns/paper.yaml
+                 --out ${PROJECT_BINARY_DIR}/paper_hover_windows)
+set_tests_properties(paper.claim.hover_estimated_windows PROPERTIES LABELS paper TIMEOUT 300)
 add_test(NAME paper.claim_analysis COMMAND paper_tests --gtest_filter=ClaimAnalysis.*)
 add_test(NAME paper.unreachable_bands COMMAND paper_tests --gtest_filter=UnreachableClaims.*)
 set_tests_properties(paper.unreachable_bands PROPERTIES FIXTURES_REQUIRED paper_campaign LABELS paper)

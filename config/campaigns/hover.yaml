@@ -7,10 +7,11 @@
 #   hilbench campaign run config/campaigns/hover.yaml
 # (or hexa-fc started by hand: hexa-fc --bus mcast:0 --overlay config/overlays/hover-experiment.yaml)
 # The paper could only measure the error its controller sees (its estimator's): the 0.1 deg
-# checks judge that one (source: controller, hexa-fc's AttitudeEstimate on the bus). The true
-# attitude is not within 0.1 deg without velocity aiding (docs/paper-reproduction.md, "The true
-# hover attitude is not within 0.1 deg"): its 0.1 deg is recorded, not judged, and a 0.5 deg
-# guard on the truth is judged.
+# checks judge that one (source: controller, hexa-fc's AttitudeEstimate on the bus). The overlay
+# flies the drag-aided estimator with the period-mean rate, which keeps it there over long hovers
+# too. The true attitude is not within 0.1 deg (yaw: the magnetometer's heading;
+# docs/paper-reproduction.md, "The true hover attitude is not within 0.1 deg"): its 0.1 deg is
+# recorded, not judged, and a 0.5 deg guard on the truth is judged.
 campaign: hover
 description: The paper's hover experiment, level hover on the estimator, |e| < 0.1 deg
 runs:

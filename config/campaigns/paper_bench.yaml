@@ -149,6 +149,11 @@ runs:
       controller.mode: lqr_rc
       controller.rate_hz: 50
       controller.feedback: estimator
+      # drag-aided tilt, its Kalman gains and the period-mean rate, as paper.yaml's run e
+      controller.estimator.integral_gain: 0.1
+      controller.estimator.drag_velocity_gain_1_s: 0.6
+      controller.estimator.drag_tilt_weight: 0.3
+      controller.estimator.mean_rate_over_period: true
       controller.lqr:
         pitch: {q_diag: [800, 1, 0.0031], pi: 1000}
         roll: {q_diag: [800, 1, 0.0031], pi: 1000}

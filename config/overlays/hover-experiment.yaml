@@ -5,6 +5,11 @@ controller:
   mode: lqr_rc
   rate_hz: 50
   feedback: estimator
+  estimator:                   # drag-aided tilt, its Kalman gains, period-mean rate
+    integral_gain: 0.1         #   (mahony_estimator.hpp, docs/paper-reproduction.md)
+    drag_velocity_gain_1_s: 0.6
+    drag_tilt_weight: 0.3
+    mean_rate_over_period: true
   lqr:
     pitch: {q_diag: [800, 1, 0.0031], pi: 1000}
     roll: {q_diag: [800, 1, 0.0031], pi: 1000}

@@ -49,7 +49,7 @@ void FlightControlStack::on_mag_sample(FlightControlState& state,
 AttitudeMeasurement FlightControlStack::estimated_attitude(const FlightControlState& state) const {
   AttitudeMeasurement m;
   m.angle_rad = euler_paper_from_quaternion(state.estimator.q_world_from_body);
-  m.rate_rad_s = euler_rates_paper(m.angle_rad, state.estimator.corrected_rate_rad_s);
+  m.rate_rad_s = euler_rates_paper(m.angle_rad, estimator_.mean_rate_rad_s(state.estimator));
   return m;
 }
 
@@ -59,6 +59,7 @@ FlightControlOutput FlightControlStack::control(FlightControlState& state,
                                                 const AttitudeMeasurement* true_state) const {
   FlightControlOutput out;
   out.measurement = true_state != nullptr ? *true_state : estimated_attitude(state);
+  MahonyEstimator::restart_mean_rate(state.estimator);
   out.command = attitude_.step(state.attitude, reference, out.measurement);
   out.thrust_demand_n =
       thrust.collective_thrust_n >= 0.0

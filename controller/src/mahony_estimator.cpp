@@ -56,6 +56,11 @@ MahonyEstimator::MahonyEstimator(const MahonyParams& params, const Eigen::Vector
   require_non_negative(params.max_bias_rad_s, "max_bias_rad_s");
   require_non_negative(params.startup_gain_multiplier, "startup_gain_multiplier");
   require_non_negative(params.startup_time_s, "startup_time_s");
+  require_non_negative(params.drag_velocity_gain_1_s, "drag_velocity_gain_1_s");
+  require_non_negative(params.drag_tilt_weight, "drag_tilt_weight");
+  if (params.drag_velocity_gain_1_s > 0.0 && !(params.linear_drag_per_mass_1_s.minCoeff() > 0.0)) {
+    throw std::invalid_argument("estimator: drag aiding needs linear_drag_per_mass_1_s > 0");
+  }
   if (!(params.gravity_m_s2 > 0.0)) throw std::invalid_argument("estimator gravity must be > 0");
   if (params.mag_weight > 0.0 && field_ned_horizontal_unit_.isZero()) {
     throw std::invalid_argument(
@@ -81,6 +86,8 @@ void MahonyEstimator::initialize(EstimatorState& state, const Eigen::Vector3d& a
   state.q_world_from_body = quaternion_from_euler_paper({pitch_rad, roll_rad, yaw_rad});
   state.gyro_bias_rad_s.setZero();
   state.corrected_rate_rad_s.setZero();
+  state.velocity_body_m_s.setZero();
+  restart_mean_rate(state);
   state.time_since_initialization_s = 0.0;
   state.initialized = true;
 }
@@ -91,6 +98,8 @@ void MahonyEstimator::update(EstimatorState& state, const Eigen::Vector3d& gyro_
   if (!state.initialized) initialize(state, accel_m_s2, mag_gauss);
   // 1. Propagate over the interval that ends with this sample, with the bias-corrected gyro.
   state.corrected_rate_rad_s = gyro_rad_s - state.gyro_bias_rad_s;
+  state.rate_integral_rad += state.corrected_rate_rad_s * dt_s;
+  state.rate_integral_time_s += dt_s;
   rotate_by(state.q_world_from_body, state.corrected_rate_rad_s * dt_s);
 
   // 2. Compare the vector measurements of this instant with the propagated attitude.
@@ -98,9 +107,30 @@ void MahonyEstimator::update(EstimatorState& state, const Eigen::Vector3d& gyro_
   Eigen::Vector3d correction = Eigen::Vector3d::Zero();
   const double accel_norm = accel_m_s2.norm();
   const double gate = params_.accel_gate_fraction * params_.gravity_m_s2;
-  if (accel_norm > 1e-6 && std::abs(accel_norm - params_.gravity_m_s2) <= gate) {
+  const Eigen::Vector3d predicted_down = r_world_from_body.transpose().col(2);
+  const bool starting = state.time_since_initialization_s < params_.startup_time_s;
+  const bool in_gate = accel_norm > 1e-6 && std::abs(accel_norm - params_.gravity_m_s2) <= gate;
+  const double a = params_.drag_velocity_gain_1_s;
+  if (a > 0.0) {
+    // Drag aiding: propagate v_hat over the interval, then its innovation r (header comment).
+    const Eigen::Vector2d& mu = params_.linear_drag_per_mass_1_s;
+    Eigen::Vector2d& v = state.velocity_body_m_s;
+    const double wz = state.corrected_rate_rad_s.z();
+    v += dt_s * (accel_m_s2.head<2>() + params_.gravity_m_s2 * predicted_down.head<2>() -
+                 Eigen::Vector2d(-wz * v.y(), wz * v.x()));
+    if (in_gate) {
+      const Eigen::Vector2d r = accel_m_s2.head<2>() + mu.cwiseProduct(v);
+      const Eigen::Vector2d a_over_mu = a * mu.cwiseInverse();
+      v -= dt_s * a_over_mu.cwiseProduct(r);
+      if (!starting) {
+        const Eigen::Vector2d delta = -a_over_mu.cwiseProduct(r) / params_.gravity_m_s2;
+        correction += params_.drag_tilt_weight *
+                      Eigen::Vector3d(delta.x(), delta.y(), 0.0).cross(predicted_down);
+      }
+    }
+  }
+  if (in_gate && (a == 0.0 || starting)) {
     const Eigen::Vector3d measured_down = -accel_m_s2 / accel_norm;
-    const Eigen::Vector3d predicted_down = r_world_from_body.transpose().col(2);
     correction += params_.accel_weight * measured_down.cross(predicted_down);
   }
   if (mag_gauss != nullptr && params_.mag_weight > 0.0) {
@@ -117,11 +147,22 @@ void MahonyEstimator::update(EstimatorState& state, const Eigen::Vector3d& gyro_
   state.gyro_bias_rad_s -= params_.integral_gain * correction * dt_s;
   state.gyro_bias_rad_s =
       state.gyro_bias_rad_s.cwiseMax(-params_.max_bias_rad_s).cwiseMin(params_.max_bias_rad_s);
-  const bool starting = state.time_since_initialization_s < params_.startup_time_s;
   const double gain =
       params_.proportional_gain * (starting ? params_.startup_gain_multiplier : 1.0);
   rotate_by(state.q_world_from_body, gain * correction * dt_s);
   state.time_since_initialization_s += dt_s;
+}
+
+Eigen::Vector3d MahonyEstimator::mean_rate_rad_s(const EstimatorState& state) const {
+  if (!params_.mean_rate_over_period || !(state.rate_integral_time_s > 0.0)) {
+    return state.corrected_rate_rad_s;
+  }
+  return state.rate_integral_rad / state.rate_integral_time_s;
+}
+
+void MahonyEstimator::restart_mean_rate(EstimatorState& state) {
+  state.rate_integral_rad.setZero();
+  state.rate_integral_time_s = 0.0;
 }
 
 }  // namespace hilbench::controller

@@ -241,6 +241,8 @@ BenchConfig build_bench_config(const ConfigTree& tree) {
                                       config.vehicle.rotor.max_speed_rad_s *
                                       config.vehicle.rotor.max_speed_rad_s;
   config.estimator.gravity_m_s2 = config.vehicle.gravity_m_s2;
+  config.estimator.linear_drag_per_mass_1_s =
+      config.vehicle.linear_drag_n_per_m_s.head<2>() / config.vehicle.mass_kg;
   return config;
 }
 

@@ -291,6 +291,15 @@ std::vector<Field> make_fields() {
   f.push_back(number("controller.estimator.mag_weight", non_negative(100),
                      "weight of the magnetometer (yaw) correction",
                      [](BenchConfig& c) -> double& { return c.estimator.mag_weight; }));
+  f.push_back(number("controller.estimator.drag_velocity_gain_1_s", non_negative(100),
+                     "drag aiding: velocity observer gain a [1/s], 0 = quasi-static accelerometer",
+                     [](BenchConfig& c) -> double& { return c.estimator.drag_velocity_gain_1_s; }));
+  f.push_back(number("controller.estimator.drag_tilt_weight", non_negative(100),
+                     "drag aiding: weight k_d of the drag-aided tilt correction",
+                     [](BenchConfig& c) -> double& { return c.estimator.drag_tilt_weight; }));
+  f.push_back(boolean("controller.estimator.mean_rate_over_period",
+                      "hand the controller the mean body rate over its period, not the last sample",
+                      [](BenchConfig& c) -> bool& { return c.estimator.mean_rate_over_period; }));
   f.push_back(number("controller.estimator.accel_gate_fraction", non_negative(10),
                      "ignore the accelerometer when | |a| - g | exceeds this fraction of g",
                      [](BenchConfig& c) -> double& { return c.estimator.accel_gate_fraction; }));

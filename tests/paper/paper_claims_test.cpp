@@ -117,8 +117,8 @@ TEST(HoverExperiment, TrueErrorBelowATenthOfADegree) {
 }
 
 // Not a paper claim: a guard on what the estimator-in-the-loop bench achieves, so that a
-// regression in the estimator or the sensor models shows (seed 1 measured 0.114 / 0.062 / 0.189
-// deg; seeds 2, 3 worst axis 0.205, 0.210).
+// regression in the estimator or the sensor models shows (seed 1 measured 0.064 / 0.064 / 0.182
+// deg with drag aiding and the period-mean rate; seeds 2, 3 worst axis 0.180, 0.186).
 TEST(HoverExperiment, TrueErrorStaysBelowHalfADegree) {
   const auto& axes = run("e_hover_experiment").at("axes");
   for (const char* axis : {"pitch", "roll", "yaw"}) {
