@@ -1,7 +1,10 @@
 # The fault matrix: one fault per run on a hovering hexarotor, and what must (or may) follow.
-# Run it on a bench and hexa-fc started with the default configuration:
-#   hilbench serve --bus mcast:0 & hexa-fc --bus mcast:0 & hilbench campaign run config/campaigns/fault_matrix.yaml
-# Expected outcomes (the limits come from the default configuration):
+# Run it on a bench and hexa-fc started with the hover experiment's configuration (a hover with
+# no disturbance torques; the default configuration flies the paper's 2 / 10 / 20 rad/s^2
+# disturbance sines, beyond the hexarotor's yaw authority, so nothing there is a plain hover):
+#   hilbench serve --bus mcast:0 --overlay config/overlays/hover-experiment.yaml --fc hexa-fc &
+#   hilbench campaign run config/campaigns/fault_matrix.yaml [--lockstep, with serve --lockstep]
+# Expected outcomes (the limits come from the default configuration's timeouts):
 # - an ESC that goes silent ignores its commands: its command timeout (can.esc.command_timeout_s,
 #   0.2 s) stops that motor; the check allows one ESC telemetry period (20 ms at 50 Hz) and
 #   rounding more (0.23 s);
