@@ -128,6 +128,13 @@ bool bench_may_set(const std::string& key) {
 }
 
 CommandReply CommandHandler::set_parameter(const CommandRequest& r) {
+  if (staging_ && r.sender != staging_->sender) {
+    return answer(CommandResultCode::kRefused,
+                  "SET_PARAMETER: the bench is staging a run's keys for sender '" +
+                      staging_->sender +
+                      "' (between its \"begin\" and \"commit\"); send again once it has "
+                      "committed, or RESET the bench to end that staging");
+  }
   if (r.name.empty()) {
     if (r.text.empty()) {
       // Back to the configuration the bench started with: a campaign run starts from it.
@@ -139,7 +146,7 @@ CommandReply CommandHandler::set_parameter(const CommandRequest& r) {
       return reply;
     }
     if (r.text == "begin") {
-      staging_ = Staging{initial_tree_, {}};
+      staging_ = Staging{initial_tree_, {}, r.sender};
       return answer(CommandResultCode::kDone,
                     "SET_PARAMETER: staging from the startup configuration; keys are checked "
                     "together and applied by \"commit\"");

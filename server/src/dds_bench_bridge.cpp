@@ -74,6 +74,7 @@ struct DdsBenchBridge::Impl {
     request.name = c.name();
     for (std::size_t i = 0; i < 6; ++i) request.values[i] = c.values()[i];
     request.text = c.text();
+    request.sender = c.sender().to_string();
     {
       std::lock_guard lock(mutex);
       pending[request.id] = {std::string(c.sender()), c.command_id()};

@@ -58,13 +58,14 @@ class CommandHandlerTest : public TempDirTest {
     return send_kind(static_cast<int>(kind), values, name, text);
   }
   CommandReply send_kind(int kind, std::array<double, 6> values = {}, const std::string& name = "",
-                         const std::string& text = "") {
+                         const std::string& text = "", const std::string& sender = "") {
     CommandRequest r;
     r.id = ++last_id_;
     r.kind = kind;
     r.values = values;
     r.name = name;
     r.text = text;
+    r.sender = sender;
     return handler_->handle(r);
   }
   /// The next command on the real-time queue; fails when there is none.
@@ -957,6 +958,32 @@ TEST_F(OwnedFlightControllerTest, AResetEndsAStagingLeftOpen) {
   EXPECT_EQ(next_queued().kind, BenchCommandKind::kSetModel);
   const CommandReply commit = staging("commit");
   EXPECT_EQ(commit.result, CommandResultCode::kRefused) << commit.message;
+}
+
+TEST_F(OwnedFlightControllerTest, AStagingBelongsToItsSenderUntilItCommits) {
+  const int kSet = static_cast<int>(CommandKindCode::kSetParameter);
+  const auto from = [&](const std::string& sender, const std::string& name,
+                        const std::string& text) {
+    return send_kind(kSet, {}, name, text, sender);
+  };
+  expect_done_now(from("runner", "", "begin"), "staging");
+  expect_done_now(from("runner", "perturbation.mass_scale", "1.2"), "staged");
+  // Another sender (a CLI) can neither add a key, nor commit, nor restart or reset the staging.
+  for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
+           {"perturbation.inertia_scale", "0.9"}, {"", "commit"}, {"", "begin"}, {"", ""}}) {
+    SCOPED_TRACE(name + " " + text);
+    const CommandReply r = from("cli", name, text);
+    EXPECT_EQ(r.result, CommandResultCode::kRefused) << r.message;
+    EXPECT_TRUE(contains(r.message, "staging a run's keys for sender 'runner'")) << r.message;
+  }
+  EXPECT_TRUE(queue_empty());
+  expect_pending(from("runner", "", "commit"));  // the runner's keys only
+  EXPECT_EQ(next_queued().kind, BenchCommandKind::kSetModel);
+  EXPECT_EQ(handler_->tree().find("perturbation.mass_scale")->value.Scalar(), "1.2");
+  const ConfigEntry* inertia = handler_->tree().find("perturbation.inertia_scale");
+  EXPECT_TRUE(inertia == nullptr || inertia->value.Scalar() != "0.9");
+  harness_->tick();  // the committed model adopted
+  expect_pending(from("cli", "perturbation.inertia_scale", "0.9"));  // committed: anyone again
 }
 
 TEST_F(OwnedFlightControllerTest, AnExitedProcessIsStartedAgainAndAFailedStartIsRefused) {

@@ -81,6 +81,10 @@ struct CommandRequest {
   std::string name;
   std::array<double, 6> values{};
   std::string text;
+  /// Who sent it (Command.sender; empty: a caller in this process). A staging (SET_PARAMETER
+  /// "begin" .. "commit") belongs to its sender: until it commits, SET_PARAMETER from any other
+  /// sender is REFUSED, so a CLI command cannot land in a runner's run.
+  std::string sender;
 };
 
 /// Command.idl's CommandResult.
@@ -145,6 +149,7 @@ class CommandHandler {
   struct Staging {
     ConfigTree tree;
     std::vector<std::string> fc_assignments;
+    std::string sender;  ///< whose "begin" opened it
   };
   std::optional<Staging> staging_;
 };
