@@ -19,18 +19,22 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::stri
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  int log_fd = -1;
-  if (!log_path.empty()) {
-    log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-    if (log_fd < 0) {
-      throw std::runtime_error("cannot open " + log_path + ": " + std::strerror(errno));
-    }
+  // (Set once: a local written after vfork() could be clobbered, -Wclobbered.)
+  const int log_fd =
+      log_path.empty() ? -1
+                       : ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (!log_path.empty() && log_fd < 0) {
+    throw std::runtime_error("cannot open " + log_path + ": " + std::strerror(errno));
   }
-  // Built before fork: the child may only call async-signal-safe functions.
+  // vfork, not fork: the child borrows the parent's memory until execv, so nothing is copied.
+  // A fork of the bench (mlockall'd, a real-time thread running) copies its page tables and
+  // makes every page copy-on-write, and the real-time thread then takes a page fault per page
+  // it writes. Until execv the child therefore only makes system calls and reads what was built
+  // before (no allocation, no stores to the parent's memory but errno).
   const std::string exec_failure = "hilbench: cannot execute " + argv[0];
   const pid_t parent = ::getpid();
-  pid_ = ::fork();
-  if (pid_ < 0) throw std::runtime_error("fork: " + std::string(std::strerror(errno)));
+  pid_ = ::vfork();
+  if (pid_ < 0) throw std::runtime_error("vfork: " + std::string(std::strerror(errno)));
   if (pid_ == 0) {
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(127);  // the parent died before prctl

@@ -1,7 +1,8 @@
 #pragma once
-// A child process that cannot outlive hilbench: started with fork/exec, it gets SIGTERM when the
-// parent dies (PR_SET_PDEATHSIG, kill -9 of hilbench included), and stop() ends it with SIGTERM,
-// then SIGKILL after a grace period, and reaps it. The destructor stops it.
+// A child process that cannot outlive hilbench: started with vfork/exec (nothing of the parent
+// is copied), it gets SIGTERM when the parent dies (PR_SET_PDEATHSIG, kill -9 of hilbench
+// included), and stop() ends it with SIGTERM, then SIGKILL after a grace period, and reaps it.
+// The destructor stops it.
 #include <sys/types.h>
 
 #include <string>

@@ -9,3 +9,7 @@ add_executable(app_tests owned_flight_controller_test.cpp ${APP_DIR}/owned_fligh
 target_link_libraries(app_tests PRIVATE hilbench_server GTest::gtest GTest::gtest_main)
 target_include_directories(app_tests PRIVATE ${APP_DIR})
 gtest_discover_tests(app_tests TEST_PREFIX app. DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
+
+# The parent's cost of starting a child (ChildProcess's vfork against fork): prints numbers.
+add_executable(child_spawn_benchmark child_spawn_benchmark.cpp ${APP_DIR}/child_process.cpp)
+target_include_directories(child_spawn_benchmark PRIVATE ${APP_DIR})
