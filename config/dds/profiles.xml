@@ -5,7 +5,9 @@
   Loaded by hilbench_dds (DdsParticipant) before any DDS entity is created. Nothing a participant
   made from "hilbench_loopback" sends can leave the machine:
   - one UDPv4 transport whitelisted to 127.0.0.1, and no builtin transports: no shared-memory
-    transport either, so a process killed with SIGKILL leaves nothing in /dev/shm;
+    transport either; Fast DDS's data sharing (also /dev/shm, and separate from the transports)
+    is switched off in code for every reader and writer (server/dds/src/reader_core.cpp: its
+    2.9.1 reader can crash), so a process killed with SIGKILL leaves nothing in /dev/shm;
   - discovery by unicast to 127.0.0.1 (initialPeersList: the well-known ports of participant ids
     0..7 of the domain, maxInitialPeersRange 8), and explicit metatraffic / default unicast
     locators on 127.0.0.1, so the participant announces and opens no multicast locator

@@ -37,6 +37,8 @@ void expect_qos(const EndpointQos& got, const ExpectedQos& want, const std::stri
   EXPECT_EQ(got.durability, want.durability) << what;
   EXPECT_EQ(got.history, "KEEP_LAST") << what;
   EXPECT_EQ(got.history_depth, want.depth) << what;
+  // Off whatever the XML says (Fast DDS 2.9.1's data-sharing reader crashes: reader_core.cpp).
+  EXPECT_FALSE(got.data_sharing) << what;
 }
 
 TEST(Qos, EveryProfileGivesWritersAndReadersTheXmlQos) {

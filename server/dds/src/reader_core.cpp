@@ -76,6 +76,15 @@ std::shared_ptr<ReaderCore> make_reader_core(const std::shared_ptr<ParticipantCo
     throw std::runtime_error("DDS data reader profile '" + qos_profile + "' for topic " +
                              topic_name + " is not defined " + participant->where());
   }
+  // No data sharing, whatever a profile file says: Fast DDS 2.9.1 turns it on by default for
+  // bounded types (all of ours), independently of the transports, and its reader can then read
+  // past its shared history and crash. DataSharingPayloadPool::advance publishes the writer's
+  // position in shared memory with two stores, so a lapped reader may see the slot index equal
+  // to the history size and dereference what lies after the history (SIGSEGV in the data-sharing
+  // listener thread, ReaderPool::get_next_unread_payload; the runner died so 150 s into a long
+  // lockstep run, whose telemetry bursts lap the 4-deep telemetry readers all the time). Samples
+  // go over the profile's transports (UDP on 127.0.0.1) instead.
+  qos.data_sharing().off();
   auto core = std::make_shared<ReaderCore>(participant, topic_name, std::move(on_data));
   const bool with_callback = static_cast<bool>(core->on_data);
   fdds::DataReader* reader = participant->subscriber->create_datareader(
@@ -119,7 +128,9 @@ EndpointQos qos(const ReaderCore& core) {
     return {};
   }
   const fdds::DataReaderQos& qos = reader->get_qos();
-  return endpoint_qos(qos.reliability(), qos.durability(), qos.history());
+  EndpointQos got = endpoint_qos(qos.reliability(), qos.durability(), qos.history());
+  got.data_sharing = qos.data_sharing().kind() != fdds::DataSharingKind::OFF;
+  return got;
 }
 
 const std::string& topic_name(const ReaderCore& core) { return core.topic_name; }

@@ -42,6 +42,7 @@ std::shared_ptr<WriterCore> make_writer_core(const std::shared_ptr<ParticipantCo
     throw std::runtime_error("DDS data writer profile '" + qos_profile + "' for topic " +
                              topic_name + " is not defined " + participant->where());
   }
+  qos.data_sharing().off();  // a 2.9.1 data-sharing reader can crash (reader_core.cpp)
   fdds::DataWriter* writer = participant->publisher->create_datawriter(topic, qos);
   if (writer == nullptr) {
     throw std::runtime_error("DDS data writer for topic " + topic_name + " with profile '" +
@@ -65,7 +66,9 @@ std::size_t matched(const WriterCore& core) {
 
 EndpointQos qos(const WriterCore& core) {
   const fdds::DataWriterQos& qos = core.writer->get_qos();
-  return endpoint_qos(qos.reliability(), qos.durability(), qos.history());
+  EndpointQos got = endpoint_qos(qos.reliability(), qos.durability(), qos.history());
+  got.data_sharing = qos.data_sharing().kind() != fdds::DataSharingKind::OFF;
+  return got;
 }
 
 const std::string& topic_name(const WriterCore& core) { return core.topic_name; }

@@ -11,6 +11,9 @@ struct EndpointQos {
   std::string durability;   ///< "VOLATILE", "TRANSIENT_LOCAL", "TRANSIENT" or "PERSISTENT"
   std::string history;      ///< "KEEP_LAST" or "KEEP_ALL"
   std::int32_t history_depth = 0;
+  /// Fast DDS data sharing (delivery through /dev/shm files between processes of one host). Off
+  /// for every endpoint hilbench_dds makes (reader_core.cpp says why).
+  bool data_sharing = false;
 };
 
 }  // namespace hilbench::dds
