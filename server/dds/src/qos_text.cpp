@@ -8,8 +8,10 @@ namespace fdds = eprosima::fastdds::dds;
 
 EndpointQos endpoint_qos(const fdds::ReliabilityQosPolicy& reliability,
                          const fdds::DurabilityQosPolicy& durability,
-                         const fdds::HistoryQosPolicy& history) {
+                         const fdds::HistoryQosPolicy& history,
+                         const fdds::DataSharingQosPolicy& data_sharing) {
   EndpointQos qos;
+  qos.data_sharing = data_sharing.kind() != fdds::DataSharingKind::OFF;
   qos.reliability = reliability.kind == fdds::RELIABLE_RELIABILITY_QOS ? "RELIABLE" : "BEST_EFFORT";
   switch (durability.kind) {
     case fdds::VOLATILE_DURABILITY_QOS:

@@ -13,7 +13,8 @@ namespace hilbench::dds::detail {
 
 EndpointQos endpoint_qos(const eprosima::fastdds::dds::ReliabilityQosPolicy& reliability,
                          const eprosima::fastdds::dds::DurabilityQosPolicy& durability,
-                         const eprosima::fastdds::dds::HistoryQosPolicy& history);
+                         const eprosima::fastdds::dds::HistoryQosPolicy& history,
+                         const eprosima::fastdds::dds::DataSharingQosPolicy& data_sharing);
 
 std::string locator_text(const eprosima::fastrtps::rtps::Locator_t& locator);
 

@@ -128,9 +128,7 @@ EndpointQos qos(const ReaderCore& core) {
     return {};
   }
   const fdds::DataReaderQos& qos = reader->get_qos();
-  EndpointQos got = endpoint_qos(qos.reliability(), qos.durability(), qos.history());
-  got.data_sharing = qos.data_sharing().kind() != fdds::DataSharingKind::OFF;
-  return got;
+  return endpoint_qos(qos.reliability(), qos.durability(), qos.history(), qos.data_sharing());
 }
 
 const std::string& topic_name(const ReaderCore& core) { return core.topic_name; }

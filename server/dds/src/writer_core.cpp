@@ -66,9 +66,7 @@ std::size_t matched(const WriterCore& core) {
 
 EndpointQos qos(const WriterCore& core) {
   const fdds::DataWriterQos& qos = core.writer->get_qos();
-  EndpointQos got = endpoint_qos(qos.reliability(), qos.durability(), qos.history());
-  got.data_sharing = qos.data_sharing().kind() != fdds::DataSharingKind::OFF;
-  return got;
+  return endpoint_qos(qos.reliability(), qos.durability(), qos.history(), qos.data_sharing());
 }
 
 const std::string& topic_name(const WriterCore& core) { return core.topic_name; }
