@@ -982,7 +982,7 @@ TEST_F(OwnedFlightControllerTest, AStagingBelongsToItsSenderUntilItCommits) {
   EXPECT_EQ(handler_->tree().find("perturbation.mass_scale")->value.Scalar(), "1.2");
   const ConfigEntry* inertia = handler_->tree().find("perturbation.inertia_scale");
   EXPECT_TRUE(inertia == nullptr || inertia->value.Scalar() != "0.9");
-  harness_->tick();  // the committed model adopted
+  harness_->tick();                                                  // the committed model adopted
   expect_pending(from("cli", "perturbation.inertia_scale", "0.9"));  // committed: anyone again
 }
 
