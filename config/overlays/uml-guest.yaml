@@ -16,8 +16,12 @@ sensors:
 can:
   esc:
     status_rate_hz: 25
+# DDS telemetry at a fifth of the default rates: over the guest's loopback UDP (no data sharing,
+# server/dds/src/reader_core.cpp) the default 250 Hz starved the reliable status topics.
 telemetry:
-  imu_rate_hz: 100             # a divisor of the IMU rate (serve publishes IMU samples over DDS)
+  vehicle_state_rate_hz: 50
+  imu_rate_hz: 50              # a divisor of the IMU rate
+  esc_rate_hz: 25
 # The guest's timer stalls reach tens of milliseconds (51 ms measured); a 50 ms IMU-silence
 # failsafe would stop the motors on a stall of the guest, not of the bench.
 failsafe:
