@@ -196,6 +196,8 @@ int run_campaign_run_command(const CommonOptions& common, const CampaignOptions&
   ro.lockstep = options.lockstep;
   ro.out_dir = out;
   ro.bench_wait_s = options.bench_wait_s;
+  ro.max_lateness_ms = options.max_lateness_ms;
+  ro.realtime_reruns = options.realtime_reruns;
   ro.on_progress = [&bar](const RunnerProgress& p) { bar.update(p); };
   if (!options.no_plots) {
     ro.after_run = [](const std::string& folder) {

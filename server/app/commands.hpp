@@ -124,6 +124,8 @@ struct CampaignOptions {
   std::string out_dir;  ///< "" = runs/campaign-<name>-<UTC time>
   double bench_wait_s = 20.0;
   bool no_plots = false;
+  double max_lateness_ms = 10.0;  ///< real time: a run the bench fell behind in is run again
+  int realtime_reruns = 3;
 };
 
 int run_sim_command(const CommonOptions& common, const SimOptions& options);

@@ -179,6 +179,18 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0.1, 3600.0));
   campaign_run_cmd->add_flag("--no-plots", campaign.no_plots, "do not plot each run");
+  campaign_run_cmd
+      ->add_option("--max-lateness-ms", campaign.max_lateness_ms,
+                   "real time: judge a run only when no physics tick of its bench woke later "
+                   "than this after its deadline and none was skipped (0: do not check)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10000.0));
+  campaign_run_cmd
+      ->add_option("--realtime-reruns", campaign.realtime_reruns,
+                   "real time: run a run the bench fell behind in again at most this often, "
+                   "then call it an error")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100));
 
   CLI::App* can_cmd = app.add_subcommand("can", "CAN bus tools");
   can_cmd->require_subcommand(1);

@@ -22,6 +22,9 @@
 #                                    --lockstep: runs restart hexa-fc with their controller keys,
 #                                    IMU failsafe within 60 ms of bench time; a bench without
 #                                    --fc refuses such runs (campaign_lockstep_fc_mcast.sh)
+#   bench.system.campaign_stall_mcast  hilbench serve held up (SIGSTOP) during a run: the run is
+#                                    run again, an error with no re-run left, judged (and failed)
+#                                    with the check off (campaign_stall_mcast.sh)
 #   bench.system.serve_socketcan_uml serve_mcast's checks on SocketCAN vcan0 in the UML guest
 add_executable(bench_probe bench_probe.cpp probe_link.cpp telemetry_checks.cpp command_checks.cpp
                            fc_kill_checks.cpp lockstep_checks.cpp ${PROJECT_SOURCE_DIR}/tests/dds/asan_default_options.cpp)
@@ -49,6 +52,8 @@ bench_system_test(campaign_benches_netns 121 campaign_benches_netns.sh mcast:0
                   --overlay ${BENCH_SYSTEM_HOVER})
 set_tests_properties(bench.system.campaign_benches_netns PROPERTIES TIMEOUT 200 SKIP_RETURN_CODE 77)
 bench_system_test(campaign_lockstep_fc_mcast 124 campaign_lockstep_fc_mcast.sh mcast:0)
+bench_system_test(campaign_stall_mcast 125 campaign_stall_mcast.sh mcast:0
+                  --overlay ${BENCH_SYSTEM_HOVER})
 
 # The serve test on real SocketCAN (vcan0) in the User-Mode Linux guest, registered where
 # tests/can/system registers its UML tests (not under ASan: its shadow memory does not fit a

@@ -100,7 +100,11 @@ def main():
     lost_notes = [(r, t) for r, t in notes if t.startswith("re-queued: bench %s " % a.lost)]
     check(len(lost_notes) == 1, "one note \"re-queued: bench %s ...\" in the store (%d)"
           % (a.lost, len(lost_notes)))
-    check(all(t.startswith("re-queued") for _, t in notes), "every note is a re-queue note")
+    # Besides: each judged run's real-time note, and a run its bench fell behind in run again
+    # (campaign_runner.hpp, "Real-time validity").
+    kinds = ("re-queued", "run again (")
+    check(all(t.startswith(kinds) or " kept real time over the run" in t for _, t in notes),
+          "every note is a re-queue, re-run or real-time note")
     by_id = {r[0]: r for r in runs}
     for run_id, _ in lost_notes:
         r = by_id.get(run_id)

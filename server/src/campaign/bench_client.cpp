@@ -55,6 +55,7 @@ struct BenchClient::Impl {
     std::vector<ControllerPoint> controller;
     std::vector<EscSample> esc;
     std::vector<LatencySample> latency;
+    std::vector<RealtimeWindow> realtime;
     std::vector<EventSample> events;
   };
   std::map<std::string, Capture> captures;  ///< by bench id
@@ -143,6 +144,8 @@ BenchClient::BenchClient(const BenchClientOptions& options)
         std::lock_guard lock(d.mutex);
         Impl::Capture* c = d.capture_of(t.bench_id().to_string());
         if (c == nullptr) return;
+        c->realtime.push_back(
+            {seconds(t.stamp_ns()), t.wake_max_us() * 1e-3, t.overruns(), t.skipped_ticks()});
         for (const hilbench::LoopTiming& l : t.loops()) {
           if (l.loop().to_string() == "closed_loop" &&
               l.quantity().to_string() == "closed_loop_latency" && l.count() > 0) {
@@ -252,6 +255,12 @@ void BenchClient::stop_capture(const std::string& bench_id) {
   impl_->captures.erase(bench_id);
 }
 
+std::vector<RealtimeWindow> BenchClient::realtime_windows(const std::string& bench_id) const {
+  std::lock_guard lock(impl_->mutex);
+  const Impl::Capture* c = impl_->capture_of(bench_id);
+  return c != nullptr ? c->realtime : std::vector<RealtimeWindow>{};
+}
+
 RunTelemetry BenchClient::capture(const std::string& bench_id,
                                   const std::vector<double>& reference_breaks_s) const {
   Impl::Capture copy;
@@ -263,6 +272,7 @@ RunTelemetry BenchClient::capture(const std::string& bench_id,
   RunTelemetry t;
   t.esc = std::move(copy.esc);
   t.latency = std::move(copy.latency);
+  t.realtime = std::move(copy.realtime);
   t.events = std::move(copy.events);
   std::vector<VehiclePoint>& vehicle = copy.vehicle;
   std::vector<ReferencePoint>& rc = copy.rc;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <deque>
 #include <filesystem>
 #include <mutex>
@@ -15,6 +16,7 @@
 #include "hilbench/server/campaign/campaign_report.hpp"
 #include "hilbench/server/campaign/checks.hpp"
 #include "hilbench/server/campaign/junit_xml.hpp"
+#include "hilbench/server/campaign/realtime_validity.hpp"
 #include "hilbench/server/campaign/results_store.hpp"
 #include "hilbench/server/campaign/sha256_file.hpp"
 #include "hilbench/server/command_handler.hpp"
@@ -52,6 +54,10 @@ void flatten(const YAML::Node& node, const std::string& prefix,
 struct BenchLost : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+/// The bench fell behind real time during the run (realtime_validity.hpp): run it again.
+struct FellBehind : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 /// The run cannot go on (a command refused, the flight controller not arming): kError.
 struct RunError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -86,6 +92,9 @@ class RunExecution {
   void wait_until(double base_s, Clock::time_point wall_base, double offset_s);
   /// Lockstep: ADVANCE by seconds of bench time (at least one physics tick's worth).
   void advance(double seconds);
+  /// Real time: waits for the timing window that covers end_s, then FellBehind when the bench
+  /// was late over [from_s, end_s]; a note says how late it was either way.
+  void judge_real_time(double from_s, double end_s);
   /// > 0 from the run's first fault on (faults may last to its end): lockstep advances in slices
   /// this long.
   double fault_slice_s_ = 0.0;
@@ -146,6 +155,22 @@ void RunExecution::wait_until(double base_s, Clock::time_point wall_base, double
   } else {
     sleep_until(wall_base + wall(offset_s));
   }
+}
+
+void RunExecution::judge_real_time(double from_s, double end_s) {
+  const auto deadline = Clock::now() + wall(options_.realtime_window_wait_s);
+  RealtimeValidity v =
+      judge_realtime(client_.realtime_windows(bench_), from_s, end_s, options_.max_lateness_ms);
+  while (!v.covered && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    v = judge_realtime(client_.realtime_windows(bench_), from_s, end_s, options_.max_lateness_ms);
+  }
+  char text[200];
+  std::snprintf(text, sizeof text, "latest physics tick %.2f ms after its deadline (limit %g ms)",
+                v.worst_wake_ms, options_.max_lateness_ms);
+  if (!v.on_time) throw FellBehind("bench " + bench_ + ": " + v.reason);
+  notes_.push_back("bench " + bench_ + " kept real time over the run: " + text +
+                   (v.covered ? "" : "; no timing statistics came for the run's last second"));
 }
 
 CommandAnswer RunExecution::must(int kind, const std::string& what, const std::string& name,
@@ -285,6 +310,11 @@ RunResult RunExecution::execute(RunResult r) {
   // so the run is not judged on it but goes back to the queue.
   must(hilbench::COMMAND_CLEAR_FAULT, "CLEAR_FAULT all (after the run)", "all");
   must(hilbench::COMMAND_DISARM, "DISARM (after the run)");
+  if (!options_.lockstep && options_.max_lateness_ms > 0.0) {
+    const double end_s =
+        timings.empty() ? bench_now_s_ : timings.back().start_s + run.steps.back().duration_s;
+    judge_real_time(armed.bench_time_s, end_s);
+  }
   // The steps' starts: the reference program changed there (no interpolation across them).
   std::vector<double> breaks_s;
   for (const StepTiming& st : timings) breaks_s.push_back(st.start_s);
@@ -424,6 +454,7 @@ CampaignResult CampaignRunner::run() {
   for (std::size_t i = 0; i < plans.size(); ++i) queue.push_back(i);
   std::vector<RunResult> results(plans.size());
   std::vector<bool> finished(plans.size(), false);
+  std::vector<int> reruns(plans.size(), 0);  // after the bench fell behind
   std::size_t done = 0;
 
   auto report = [&](const RunResult& r, const std::string& what) {
@@ -475,8 +506,21 @@ CampaignResult CampaignRunner::run() {
       };
       RunExecution exec(campaign_, plans[index], client_, options_, bench, step_progress);
       bool lost = false;
+      bool again = false;
       try {
         r = exec.execute(r);
+      } catch (const FellBehind& e) {
+        client_.stop_capture(bench);
+        if (reruns[index] < options_.realtime_reruns) {
+          ++reruns[index];
+          again = true;
+          r.notes.push_back("run again (" + std::to_string(reruns[index]) + " of at most " +
+                            std::to_string(options_.realtime_reruns) + "): " + e.what());
+        } else {
+          r.status = RunStatus::kError;
+          r.error = std::string(e.what()) + " (run " + std::to_string(reruns[index] + 1) +
+                    " times, behind every time: the host cannot hold real time)";
+        }
       } catch (const BenchLost& e) {
         lost = true;
         client_.stop_capture(bench);
@@ -490,6 +534,13 @@ CampaignResult CampaignRunner::run() {
       std::lock_guard lock(mutex);
       --in_flight;
       queue_changed.notify_all();
+      if (again) {
+        results[index] = r;
+        store.add_note(r.run_id, r.notes.back());
+        queue.push_front(index);
+        report(r, r.notes.back());
+        continue;  // this bench may take it again
+      }
       if (lost) {
         results[index] = r;
         store.add_note(r.run_id, r.notes.back());

@@ -78,6 +78,9 @@ class BenchClient {
   /// reference_at); capture goes on.
   RunTelemetry capture(const std::string& bench_id,
                        const std::vector<double>& reference_breaks_s = {}) const;
+  /// The physics loop's timing windows of bench_id's capture so far, in arrival order (a
+  /// cheap part of capture(): the runner waits on it for the window that covers a run's end).
+  std::vector<RealtimeWindow> realtime_windows(const std::string& bench_id) const;
   /// Bench time of the first event of bench_id with this code (and, when not empty, a message
   /// starting with message_prefix) at or after from_s; nullopt if none.
   std::optional<double> event_time(const std::string& bench_id, const std::string& code,

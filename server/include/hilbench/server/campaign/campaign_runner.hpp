@@ -28,6 +28,12 @@
 // a bench that stops announcing itself (no bench_status for bench_lost_s) or stops answering
 // loses its run, which goes back to the queue for another bench with a note saying so, and the
 // bench takes no more runs. With no bench left, the remaining runs are recorded as errors.
+//
+// Real-time validity: on a real-time bench, a run during which the bench itself fell behind
+// real time (a physics tick more than max_lateness_ms late, or ticks skipped: the host held the
+// bench's thread up) is not judged: its verdict would be the host's, not the flight
+// controller's. It is run again (realtime_reruns times at most, with a note saying why each
+// time), then recorded as an error. Every judged run gets a note with the bench's latest tick.
 #include <functional>
 #include <string>
 #include <vector>
@@ -66,6 +72,18 @@ struct RunnerOptions {
   double command_timeout_s = 5.0;
   /// An ADVANCE of T s may take command_timeout_s + lockstep_slowdown T of wall time.
   double lockstep_slowdown = 20.0;
+  /// Real time only: a run is judged only when its bench kept real time over it, from the
+  /// flight controller's arming to the end of the last step (realtime_validity.hpp): no physics
+  /// tick woke more than max_lateness_ms after its deadline, none was skipped. 0: not checked.
+  /// 10 ms is ten physics periods at the default 1 kHz and half the flight controller's 20 ms
+  /// control period.
+  double max_lateness_ms = 10.0;
+  /// A run its bench fell behind in goes back to the queue (the same bench may take it again),
+  /// at most this many times; the next time it is an error naming the lateness.
+  int realtime_reruns = 3;
+  /// How long to wait for the timing_statistics window that covers a run's end (the bench
+  /// publishes one about every telemetry.statistics_rate_hz period, 1 s by default).
+  double realtime_window_wait_s = 2.5;
   std::function<void(const RunnerProgress&)> on_progress;
   /// Called after a run's telemetry.csv is written (e.g. to plot it); folder is absolute.
   std::function<void(const std::string& run_folder)> after_run;

@@ -4,6 +4,7 @@
 // (checks.hpp) judge a run from this and nothing else.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,15 @@ struct LatencySample {
   double max_ms = 0.0;
 };
 
+/// One statistics window of the physics loop (hilbench/timing_statistics, top level): how late
+/// the real-time bench ran (realtime_validity.hpp).
+struct RealtimeWindow {
+  double t_s = 0.0;                 ///< the window's stamp: its end, in bench time
+  double wake_max_ms = 0.0;         ///< the latest wake-up against its deadline in the window
+  std::uint64_t overruns = 0;       ///< cumulative since the bench started
+  std::uint64_t skipped_ticks = 0;  ///< cumulative since the bench started
+};
+
 struct EventSample {
   double t_s = 0.0;
   std::string code;  ///< e.g. "fault_injected", "esc_timeout"
@@ -50,6 +60,7 @@ struct RunTelemetry {
   std::vector<AttitudeSample> attitude;
   std::vector<EscSample> esc;
   std::vector<LatencySample> latency;
+  std::vector<RealtimeWindow> realtime;  ///< in the order they arrived (not sorted)
   std::vector<EventSample> events;
 };
 
