@@ -39,14 +39,22 @@ notes() {
   python3 -c "import sqlite3,sys; db=sqlite3.connect(sys.argv[1]); print('\n'.join(r[0] for r in db.execute('select text from notes order by seq')))" "$1/campaign.sqlite"
 }
 
+# held_up_campaign LABEL [runner options]: the campaign into $out/LABEL, serve held up in its
+# first attempt; its exit status in $status.
+held_up_campaign() {
+  local label=$1 runner
+  shift
+  status=0
+  "$hilbench" campaign run "$campaign" --bench "$bench_id" --no-plots --out "$out/$label" \
+    "$@" "${cfg[@]}" >"$out/$label.log" 2>&1 &
+  runner=$!
+  stall_during_hover "$out/$label.log" 1
+  wait "$runner" || status=$?
+  tr '\r' '\n' <"$out/$label.log"
+}
+
 # 1. Run again, then judged.
-status=0
-"$hilbench" campaign run "$campaign" --bench "$bench_id" --no-plots --out "$out/rerun" \
-  "${cfg[@]}" >"$out/rerun.log" 2>&1 &
-runner=$!
-stall_during_hover "$out/rerun.log" 1
-wait "$runner" || status=$?
-tr '\r' '\n' <"$out/rerun.log"
+held_up_campaign rerun
 [ "$status" -eq 0 ] && pass "held up once: exit 0" || fail "held up once: exit $status (expected 0)"
 n=$(notes "$out/rerun")
 echo "$n"
@@ -63,26 +71,14 @@ python3 "$here/check_campaign_results.py" "$out/rerun" "$campaign" --expect pass
   fail "re-run campaign results"
 
 # 2. No re-run allowed: an error, not a failure of the flight controller.
-status=0
-"$hilbench" campaign run "$campaign" --bench "$bench_id" --no-plots --out "$out/error" \
-  --realtime-reruns 0 "${cfg[@]}" >"$out/error.log" 2>&1 &
-runner=$!
-stall_during_hover "$out/error.log" 1
-wait "$runner" || status=$?
-tr '\r' '\n' <"$out/error.log"
+held_up_campaign error --realtime-reruns 0
 [ "$status" -eq 3 ] && pass "held up, no re-run: exit 3" ||
   fail "held up, no re-run: exit $status (expected 3)"
 grep -Eq "ERROR hover: bench $bench_id: the bench fell behind real time: .* \(run 1 times" \
   "$out/error.log" && pass "the error names the lateness" || fail "no error naming the lateness"
 
 # 3. Not checked: the held-up attempt is judged as it flew.
-status=0
-"$hilbench" campaign run "$campaign" --bench "$bench_id" --no-plots --out "$out/unchecked" \
-  --max-lateness-ms 0 "${cfg[@]}" >"$out/unchecked.log" 2>&1 &
-runner=$!
-stall_during_hover "$out/unchecked.log" 1
-wait "$runner" || status=$?
-tr '\r' '\n' <"$out/unchecked.log"
+held_up_campaign unchecked --max-lateness-ms 0
 [ "$status" -eq 1 ] && pass "held up, not checked: the attempt is judged and fails (exit 1)" ||
   fail "held up, not checked: exit $status (expected 1: the hold-up fails the hover)"
 
