@@ -13,7 +13,7 @@ namespace {
 // the counters carried on from `skipped` (cumulative since the bench started).
 std::vector<RealtimeWindow> quiet_run(int last_s, std::uint64_t skipped = 0) {
   std::vector<RealtimeWindow> w;
-  for (int t = 1; t <= last_s; ++t) w.push_back({static_cast<double>(t), 0.3, 5, skipped});
+  for (int t = 1; t <= last_s; ++t) w.push_back({static_cast<double>(t), 0.3, skipped});
   return w;
 }
 

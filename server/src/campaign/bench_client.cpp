@@ -144,8 +144,7 @@ BenchClient::BenchClient(const BenchClientOptions& options)
         std::lock_guard lock(d.mutex);
         Impl::Capture* c = d.capture_of(t.bench_id().to_string());
         if (c == nullptr) return;
-        c->realtime.push_back(
-            {seconds(t.stamp_ns()), t.wake_max_us() * 1e-3, t.overruns(), t.skipped_ticks()});
+        c->realtime.push_back({seconds(t.stamp_ns()), t.wake_max_us() * 1e-3, t.skipped_ticks()});
         for (const hilbench::LoopTiming& l : t.loops()) {
           if (l.loop().to_string() == "closed_loop" &&
               l.quantity().to_string() == "closed_loop_latency" && l.count() > 0) {

@@ -165,10 +165,10 @@ void RunExecution::judge_real_time(double from_s, double end_s) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     v = judge_realtime(client_.realtime_windows(bench_), from_s, end_s, options_.max_lateness_ms);
   }
+  if (!v.on_time) throw FellBehind("bench " + bench_ + ": " + v.reason);
   char text[200];
   std::snprintf(text, sizeof text, "latest physics tick %.2f ms after its deadline (limit %g ms)",
                 v.worst_wake_ms, options_.max_lateness_ms);
-  if (!v.on_time) throw FellBehind("bench " + bench_ + ": " + v.reason);
   notes_.push_back("bench " + bench_ + " kept real time over the run: " + text +
                    (v.covered ? "" : "; no timing statistics came for the run's last second"));
 }
@@ -534,19 +534,13 @@ CampaignResult CampaignRunner::run() {
       std::lock_guard lock(mutex);
       --in_flight;
       queue_changed.notify_all();
-      if (again) {
+      if (again || lost) {  // back to the queue, with the note that says why
         results[index] = r;
         store.add_note(r.run_id, r.notes.back());
         queue.push_front(index);
-        report(r, r.notes.back());
-        continue;  // this bench may take it again
-      }
-      if (lost) {
-        results[index] = r;
-        store.add_note(r.run_id, r.notes.back());
-        queue.push_front(index);
-        report(r, "re-queued (" + r.notes.back() + ")");
-        break;  // this bench takes no more runs
+        report(r, lost ? "re-queued (" + r.notes.back() + ")" : r.notes.back());
+        if (lost) break;  // this bench takes no more runs; one that fell behind may go on
+        continue;
       }
       results[index] = r;
       finished[index] = true;

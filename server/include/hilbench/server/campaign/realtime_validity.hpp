@@ -8,12 +8,13 @@
 // max_catch_up_ticks are skipped and the schedule re-based. The flight controller then sees the
 // sensor stream stop and resume in a burst: a 47 ms hold-up on this project's 2-core VM latched
 // hexa-fc's 50 ms IMU-silence failsafe in a hover, with no fault injected (measured, see
-// docs/campaigns.md "Real-time validity"). Such a run says nothing about the flight controller.
+// docs/timing.md "When the host holds the bench up"). Such a run says nothing about the flight
+// controller.
 //
 // Evidence: hilbench/timing_statistics, about once a second: per window, the physics loop's
-// latest wake-up (wake_max_us, against its absolute deadline) and the cumulative overrun and
-// skipped-tick counters (cumulative since the bench started). A window stamped t (bench time)
-// covers the ticks after the previous window's stamp up to t.
+// latest wake-up (wake_max_us, against its absolute deadline) and the skipped-tick counter
+// (cumulative since the bench started). A window stamped t (bench time) covers the ticks after
+// the previous window's stamp up to t.
 //
 // The rule, over [from_s, to_s] of bench time: every window that covers part of it must have
 // wake_max <= max_lateness_ms, and no window may add skipped ticks. The windows are taken in the

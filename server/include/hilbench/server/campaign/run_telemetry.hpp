@@ -46,7 +46,6 @@ struct LatencySample {
 struct RealtimeWindow {
   double t_s = 0.0;                 ///< the window's stamp: its end, in bench time
   double wake_max_ms = 0.0;         ///< the latest wake-up against its deadline in the window
-  std::uint64_t overruns = 0;       ///< cumulative since the bench started
   std::uint64_t skipped_ticks = 0;  ///< cumulative since the bench started
 };
 
