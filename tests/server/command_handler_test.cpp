@@ -982,8 +982,9 @@ TEST_F(OwnedFlightControllerTest, AStagingBelongsToItsSenderUntilItCommits) {
   EXPECT_EQ(handler_->tree().find("perturbation.mass_scale")->value.Scalar(), "1.2");
   const ConfigEntry* inertia = handler_->tree().find("perturbation.inertia_scale");
   EXPECT_TRUE(inertia == nullptr || inertia->value.Scalar() != "0.9");
-  harness_->tick();                                                  // the committed model adopted
-  expect_pending(from("cli", "perturbation.inertia_scale", "0.9"));  // committed: anyone again
+  // The committed model adopted, then the staging is no one's: anyone may stage again.
+  harness_->tick();
+  expect_pending(from("cli", "perturbation.inertia_scale", "0.9"));
 }
 
 TEST_F(OwnedFlightControllerTest, AnExitedProcessIsStartedAgainAndAFailedStartIsRefused) {

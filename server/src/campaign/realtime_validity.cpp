@@ -7,7 +7,8 @@ namespace hilbench::server::campaign {
 RealtimeValidity judge_realtime(const std::vector<RealtimeWindow>& windows, double from_s,
                                 double to_s, double max_lateness_ms) {
   RealtimeValidity v;
-  // The run's windows: from the last time bench time went back (its RESET) on.
+  // The run's windows: from the last time bench time went back on (a bench whose time starts
+  // over; a real-time bench's time runs on across RESETs, and the overlap test below suffices).
   std::size_t first = 0;
   for (std::size_t i = 1; i < windows.size(); ++i) {
     if (windows[i].t_s < windows[i - 1].t_s) first = i;
@@ -15,11 +16,11 @@ RealtimeValidity judge_realtime(const std::vector<RealtimeWindow>& windows, doub
   for (std::size_t i = first; i < windows.size(); ++i) {
     const RealtimeWindow& w = windows[i];
     if (w.t_s >= to_s) v.covered = true;
-    // The window covers (the previous stamp, its stamp]; the first after the RESET, from it.
+    // The window covers (the previous stamp, its stamp]; the first one taken, from time 0.
     const double begin_s = i > first ? windows[i - 1].t_s : 0.0;
     if (w.t_s < from_s || begin_s >= to_s) continue;
     // The counters are cumulative: this window's share is the rise since the window before
-    // (also one of the run before the RESET); unknown for the very first window heard.
+    // (also one from before bench time went back); unknown for the very first window heard.
     if (i > 0 && w.skipped_ticks >= windows[i - 1].skipped_ticks) {
       v.skipped_ticks += w.skipped_ticks - windows[i - 1].skipped_ticks;
     }
